@@ -57,6 +57,30 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
   out.add_data_vector(pressure, "pore_pressure [Pa]", DataOut<2>::type_cell_data);
   out.add_data_vector(material, "material_id", DataOut<2>::type_cell_data);
   out.add_data_vector(rank, "mpi_rank", DataOut<2>::type_cell_data);
+  // Cell averages of a quadrature-point field (eps_p of the geostatic state, of the mechanism).
+  auto cell_average = [&](const std::vector<double>& field) {
+    Vector<float> avg(n);
+    for (const auto& cell : tria.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      const std::size_t c = cell->active_cell_index();
+      double a = 0;
+      for (unsigned q = 0; q < n_q; ++q) a += field[c * n_q + q] / n_q;
+      avg[c] = static_cast<float>(a);
+    }
+    return avg;
+  };
+  Vector<float> eps_p, mechanism_eps_p;
+  if (!geostatic.plastic_strain().empty()) {
+    eps_p = cell_average(geostatic.plastic_strain());
+    out.add_data_vector(eps_p, "plastic_strain [-]", DataOut<2>::type_cell_data);
+  }
+  if (!geostatic.mechanism_plastic_strain().empty()) {
+    mechanism_eps_p = cell_average(geostatic.mechanism_plastic_strain());
+    out.add_data_vector(mechanism_eps_p, "fos_plastic_strain [-]", DataOut<2>::type_cell_data);
+    const std::vector<std::string> fos_names(2, "fos_displacement [m]");
+    out.add_data_vector(geostatic.mechanism_displacement(), fos_names,
+                        DataOut<2>::type_dof_data, vector);
+  }
   std::vector<double> saturation, psi;
   Vector<float> saturation_out, psi_out;
   if (seepage) {

@@ -12,7 +12,9 @@ namespace geohazard::fem_init {
 /// Writes directory/fem_0000.pvtu (+ one .vtu per rank) and directory/fem.pvd: displacement
 /// [m] (nodal), cell averages of the effective stress components, mean effective stress p' and
 /// deviatoric stress q [Pa], pore pressure [Pa], material id and MPI rank; with a seepage
-/// solution also the total head [m] (nodal), pressure head [m] and saturation [-].
+/// solution also the total head [m] (nodal), pressure head [m] and saturation [-]; after
+/// elasto-plastic loading the plastic strain eps_p [-]; after strength reduction the
+/// mechanism (fos_displacement [m], fos_plastic_strain [-] of the stable trial nearest failure).
 void write_fields(const std::string& directory, const Geostatic& geostatic,
                   const Seepage* seepage);
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/log.h"
 #include "fem_init/fem_output.h"
 #include "fem_init/geostatic.h"
@@ -119,11 +120,14 @@ std::string FemStage::describe() const {
   out << "\n  boundaries:";
   for (const auto& [name, id] : m.mesh.boundaries) out << ' ' << name << " (id " << id << ")";
   out << "\n  geostatic: "
-      << (m.settings.method == GeostaticMethod::k0 ? "K0 procedure" : "elastic gravity loading")
+      << (m.settings.method == GeostaticMethod::k0 ? "K0 procedure"
+          : m.settings.any_plastic()               ? "elasto-plastic gravity loading"
+                                                   : "elastic gravity loading")
       << ", pore pressure "
       << (m.settings.pore_pressure == PorePressureModel::hydrostatic ? "hydrostatic"
           : m.settings.pore_pressure == PorePressureModel::seepage   ? "steady seepage"
                                                                        : "none")
+      << (m.settings.factor_of_safety.enabled ? "\n  factor of safety: strength reduction" : "")
       << '\n';
   return out.str();
 }
@@ -165,12 +169,39 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   }
   m.geostatic->run();
   const double solve_seconds = seconds_since(t0) - seepage_seconds;
+  FactorOfSafety fos;
+  double fos_seconds = 0;
+  if (m.settings.factor_of_safety.enabled) {
+    const auto t2 = std::chrono::steady_clock::now();
+    fos = m.geostatic->factor_of_safety();
+    fos_seconds = seconds_since(t2);
+    std::ostringstream line;
+    if (fos.bracketed)
+      line << "factor of safety " << fos.value << " (stable at F = " << fos.stable_factor
+           << ", fails at F = " << fos.failed_factor << ", " << fos.trials.size() << " trials)";
+    else if (fos.stable_factor > 0)
+      line << "factor of safety above " << fos.stable_factor << " (fem.factor_of_safety.max_factor)";
+    else
+      line << "factor of safety below " << fos.failed_factor;
+    core::Log::info(line.str());
+  }
 
   const auto t1 = std::chrono::steady_clock::now();
   const std::string dir = output_dir + "/fem";
   if (mpi_rank() == 0) std::filesystem::create_directories(dir);
   mpi_barrier();
   write_fields(dir, *m.geostatic, m.seepage.get());
+  if (m.settings.factor_of_safety.enabled && mpi_rank() == 0) {
+    std::ostringstream csv;
+    csv << "factor,stable,load_fraction,increments,newton_iterations,step_cuts,"
+           "max_displacement_m,yielding_share,wall_s\n";
+    csv.precision(10);
+    for (const auto& t : fos.trials)
+      csv << t.factor << ',' << (t.stable ? 1 : 0) << ',' << t.load_fraction << ','
+          << t.increments << ',' << t.iterations << ',' << t.step_cuts << ','
+          << t.max_displacement << ',' << t.yielding_share << ',' << t.seconds << '\n';
+    core::write_file_atomically(dir + "/factor_of_safety.csv", csv.str());
+  }
   const double output_seconds = seconds_since(t1);
 
   const GeostaticSummary& s = m.geostatic->summary();
@@ -181,6 +212,26 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   r["cells"] = s.n_cells;
   r["displacement dofs"] = s.n_dofs;
   r["cg iterations"] = s.cg_iterations;
+  if (s.plastic) {
+    nlohmann::ordered_json pl;
+    pl["load increments"] = s.load_increments;
+    pl["newton iterations"] = s.newton_iterations;
+    pl["halved increments"] = s.step_cuts;
+    pl["yielding share of quadrature points"] = s.yielding_share;
+    r["elasto-plastic loading"] = pl;
+  }
+  if (m.settings.factor_of_safety.enabled) {
+    nlohmann::ordered_json f;
+    f["factor of safety"] = fos.value;
+    f["bracketed"] = fos.bracketed;
+    f["stable factor"] = fos.stable_factor;
+    f["failed factor"] = fos.failed_factor;
+    f["tolerance"] = m.settings.factor_of_safety.tolerance;
+    f["trials"] = fos.trials.size();
+    f["wall time [s]"] = fos_seconds;
+    f["table"] = "fem/factor_of_safety.csv";
+    r["strength reduction"] = f;
+  }
   r["wall time mesh [s]"] = m.mesh_seconds;
   r["wall time solve [s]"] = solve_seconds;
   if (m.seepage) {

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "fem_init/elastoplastic.h"
 
 namespace geohazard::fem_init {
 
@@ -51,6 +52,8 @@ void Geostatic::run() {
   stress_.assign(n_q, {0, 0, 0, 0});
   if (settings_.method == GeostaticMethod::k0) {
     k0_procedure();
+  } else if (settings_.any_plastic()) {
+    plastic_loading();
   } else {
     assemble_system();
     solve();
@@ -83,7 +86,70 @@ void Geostatic::setup_system() {
   DynamicSparsityPattern dsp(relevant_);
   DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
   SparsityTools::distribute_sparsity_pattern(dsp, owned_, comm_, relevant_);
-  system_matrix_.reinit(owned_, owned_, dsp, comm_);
+  if (!settings_.any_plastic()) system_matrix_.reinit(owned_, owned_, dsp, comm_);
+}
+
+namespace {
+/// sigma'_xx, yy, zz, xy and eps_p of the converged states.
+void copy_states(const std::vector<materials::PlasticState>& states,
+                 std::vector<std::array<double, 4>>& stress, std::vector<double>& eps_p) {
+  stress.resize(states.size());
+  eps_p.resize(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    const auto& s = states[k].stress;
+    stress[k] = {s(0, 0), s(1, 1), s(2, 2), s(0, 1)};
+    eps_p[k] = states[k].eps_p;
+  }
+}
+}  // namespace
+
+void Geostatic::plastic_loading() {
+  ElastoPlasticLoading loading(dof_handler_, constraints_, quadrature_, materials_, settings_,
+                               pore_pressure_);
+  const LoadingResult r = loading.load(1.0);
+  if (!r.converged)
+    throw core::NumericalError(
+        "geostatic: elasto-plastic gravity loading failed: " + r.failure +
+        ". The ground does not carry its own weight with the strength given in fem.materials "
+        "(a factor of safety below 1), or fem.plasticity allows too few iterations");
+  copy_states(loading.states(), stress_, plastic_strain_);
+  displacement_ = loading.displacement();
+  summary_.plastic = true;
+  summary_.max_displacement = r.max_displacement;
+  summary_.load_increments = r.increments;
+  summary_.newton_iterations = r.iterations;
+  summary_.step_cuts = r.step_cuts;
+  summary_.yielding_share = r.yielding_share;
+}
+
+FactorOfSafety Geostatic::factor_of_safety() {
+  ElastoPlasticLoading loading(dof_handler_, constraints_, quadrature_, materials_, settings_,
+                               pore_pressure_);
+  std::vector<std::array<double, 4>> stress;
+  double best = 0;
+  auto trial = [&](double factor) {
+    const LoadingResult r = loading.load(factor);
+    std::ostringstream line;
+    line << "strength reduction: F = " << factor << ' '
+         << (r.converged ? "stable" : "fails: " + r.failure) << ", max |u| "
+         << r.max_displacement << " m";
+    core::Log::info(line.str());
+    StrengthReductionTrial t;
+    t.stable = r.converged;
+    t.load_fraction = r.load_fraction;
+    t.increments = r.increments;
+    t.iterations = r.iterations;
+    t.step_cuts = r.step_cuts;
+    t.max_displacement = r.max_displacement;
+    t.yielding_share = r.yielding_share;
+    if (r.converged && factor > best) {
+      best = factor;
+      copy_states(loading.states(), stress, mechanism_strain_);
+      mechanism_displacement_ = loading.displacement();
+    }
+    return t;
+  };
+  return find_factor_of_safety(settings_.factor_of_safety, trial);
 }
 
 void Geostatic::assemble_system() {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "fem_init/settings.h"
+#include "fem_init/strength_reduction.h"
 
 namespace geohazard::fem_init {
 
@@ -30,6 +31,11 @@ struct GeostaticSummary {
   std::array<double, 4> stress_integral{};  ///< integral of sigma'_xx, yy, zz, xy [Pa m^2]
   double pore_pressure_integral = 0;        ///< integral of p [Pa m^2]
   unsigned cg_iterations = 0;
+  bool plastic = false;             ///< elasto-plastic gravity loading (Newton)
+  unsigned load_increments = 0;     ///< converged load increments (plastic)
+  unsigned newton_iterations = 0;   ///< all increments (plastic)
+  unsigned step_cuts = 0;           ///< halved increments (plastic)
+  double yielding_share = 0;        ///< share of quadrature points on the yield surface [-]
   std::size_t n_cells = 0;
   std::size_t n_dofs = 0;
 };
@@ -46,8 +52,12 @@ class Geostatic {
   /// Pore pressure p [Pa] at the quadrature points (layout of the class comment); zero if
   /// never set.
   void set_pore_pressure(std::vector<double> p);
-  /// Runs the procedure of settings.method.
+  /// Runs the procedure of settings.method: the K0 procedure, elastic gravity loading, or
+  /// elasto-plastic gravity loading when a material has a plastic model (elastoplastic.h).
   void run();
+  /// Strength reduction on the geostatic problem (strength_reduction.h); keeps the fields of
+  /// run() and stores the mechanism of the stable trial nearest to failure.
+  FactorOfSafety factor_of_safety();
 
   const dealii::DoFHandler<2>& dof_handler() const { return dof_handler_; }
   /// Displacement [m] with ghost entries (zero after the K0 procedure).
@@ -56,6 +66,15 @@ class Geostatic {
   /// Effective stress sigma'_xx, yy, zz, xy [Pa] at the quadrature points.
   const std::vector<std::array<double, 4>>& effective_stress() const { return stress_; }
   const std::vector<double>& pore_pressure() const { return pore_pressure_; }
+  /// Accumulated deviatoric plastic strain eps_p [-] at the quadrature points (empty after an
+  /// elastic solve or the K0 procedure).
+  const std::vector<double>& plastic_strain() const { return plastic_strain_; }
+  /// Mechanism of the strength reduction (empty before factor_of_safety()): displacement [m]
+  /// and eps_p [-] of the stable trial with the largest F.
+  const dealii::TrilinosWrappers::MPI::Vector& mechanism_displacement() const {
+    return mechanism_displacement_;
+  }
+  const std::vector<double>& mechanism_plastic_strain() const { return mechanism_strain_; }
   const GeostaticSummary& summary() const { return summary_; }
 
  private:
@@ -65,6 +84,7 @@ class Geostatic {
   void compute_stresses();
   void find_layers();
   void k0_procedure();
+  void plastic_loading();
   void summarise();
   const MaterialProperties& material(unsigned id) const;
 
@@ -82,6 +102,8 @@ class Geostatic {
   dealii::TrilinosWrappers::MPI::Vector system_rhs_, displacement_;
   std::vector<std::array<double, 4>> stress_;
   std::vector<double> pore_pressure_;
+  std::vector<double> plastic_strain_, mechanism_strain_;
+  dealii::TrilinosWrappers::MPI::Vector mechanism_displacement_;
   std::vector<unsigned> bands_;  ///< material ids of the layers, top first (K0 procedure)
   std::vector<double> band_bottom_, band_top_;  ///< elevation range of each material id [m]
   GeostaticSummary summary_;

@@ -24,7 +24,9 @@ void declare_parameters(core::ParameterSchema& s) {
              "k_h = .., k_v = .., g_a = .., g_n = .., g_l = .., k_rel_min = ..; name: ...' with "
              "rho [kg/m^3] bulk density, E [Pa], nu [-], K0 [-] (default nu/(1-nu)), k_h, k_v "
              "[m/s], van Genuchten g_a [1/m] (default 1), g_n [-] (2), g_l [-] (0.5), k_rel_min "
-             "[-] (1e-4)");
+             "[-] (1e-4); plasticity: model = elastic|mohr_coulomb|drucker_prager (elastic), c "
+             "[Pa] effective cohesion, phi [deg] friction angle, psi [deg] dilation angle (0), "
+             "sigma_t [Pa] tension cut-off (none)");
   s.add_text("fem", "boundaries", "",
              "support of each physical curve: 'name: fixed|roller_x|roller_y|free; ...' "
              "(roller_x holds u_x, roller_y holds u_y); unnamed curves are free");
@@ -45,6 +47,25 @@ void declare_parameters(core::ParameterSchema& s) {
   s.add_real("fem.pore_pressure", "water_table", 0, -1e6, 1e6, "m",
              "elevation z_w of the water table of the hydrostatic model");
   s.add_real("fem.pore_pressure", "water_density", 1000, 1, 1e5, "kg/m^3", "density of water");
+  s.add_integer("fem.plasticity", "load_steps", 10, 1, 100000,
+                "equal increments of gravity of elasto-plastic loading (each halved when its "
+                "Newton iterations do not converge)");
+  s.add_real("fem.plasticity", "tolerance", 1e-6, 1e-14, 1e-2, "-",
+             "Newton stop: norm of the residual / norm of the external load");
+  s.add_integer("fem.plasticity", "max_iterations", 25, 1, 1000,
+                "Newton iterations of one increment before it is halved");
+  s.add_integer("fem.plasticity", "max_step_cuts", 6, 0, 30,
+                "halvings of the load increment; the loading has failed when an increment "
+                "this small does not converge");
+  s.add_selection("fem.plasticity", "dp_match", "plane_strain", "plane_strain|outer|inner",
+                  "Mohr-Coulomb match of the Drucker-Prager materials");
+  s.add_bool("fem.factor_of_safety", "enabled", false,
+             "strength reduction: divide c' and tan(phi') of the plastic materials by F until "
+             "gravity loading fails (Griffiths & Lane 1999); writes fem/factor_of_safety.csv");
+  s.add_real("fem.factor_of_safety", "tolerance", 0.01, 1e-4, 1, "-",
+             "width of the final bracket of F (stable, failed)");
+  s.add_real("fem.factor_of_safety", "max_factor", 5, 1.01, 100, "-",
+             "largest F tried; a slope still stable there reports FoS > max_factor");
   s.add_real("fem", "solver_tolerance", 1e-12, 1e-16, 1e-2, "-",
              "relative residual of the linear solves (CG with algebraic multigrid)");
 }
@@ -95,6 +116,7 @@ MaterialProperties read_material(const std::string& file, const std::string& key
                                  const std::string& name, const std::string& body) {
   MaterialProperties m;
   m.name = name;
+  bool has_strength = false;
   for (const auto& assignment : core::split_trimmed(body, ',')) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos)
@@ -102,6 +124,19 @@ MaterialProperties read_material(const std::string& file, const std::string& key
                                             "' is not 'property = value'");
     const std::string p = trim(assignment.substr(0, eq));
     const std::string what = "material '" + name + "', " + p;
+    if (p == "model") {
+      const std::string law = trim(assignment.substr(eq + 1));
+      if (law == "elastic")
+        m.model = ConstitutiveModel::elastic;
+      else if (law == "mohr_coulomb")
+        m.model = ConstitutiveModel::mohr_coulomb;
+      else if (law == "drucker_prager")
+        m.model = ConstitutiveModel::drucker_prager;
+      else
+        throw core::InputError(file, key, what + ": unknown model '" + law +
+                                              "' (elastic, mohr_coulomb, drucker_prager)");
+      continue;
+    }
     const double v = number(file, key, what, trim(assignment.substr(eq + 1)));
     auto positive = [&](double x) {
       if (!(x > 0)) throw core::InputError(file, key, what + " must be > 0, got " + trim(assignment.substr(eq + 1)));
@@ -131,11 +166,33 @@ MaterialProperties read_material(const std::string& file, const std::string& key
     else if (p == "k_rel_min") {
       if (!(v > 0 && v <= 1)) throw core::InputError(file, key, what + " must lie in (0, 1]");
       m.retention.k_rel_min = v;
-    }
-    else
+    } else if (p == "c") {
+      if (!(v >= 0)) throw core::InputError(file, key, what + " must be >= 0 [Pa]");
+      m.strength.c0 = m.strength.cr = v;
+      has_strength = true;
+    } else if (p == "phi" || p == "psi") {
+      if (!(v >= 0 && v < 90))
+        throw core::InputError(file, key, what + " must lie in [0, 90) degrees");
+      (p == "phi" ? m.strength.phi0 : m.strength.psi) = v * M_PI / 180.0;
+      if (p == "phi") m.strength.phir = m.strength.phi0;
+      has_strength = true;
+    } else if (p == "sigma_t") {
+      if (!(v >= 0)) throw core::InputError(file, key, what + " must be >= 0 [Pa]");
+      m.strength.tension_cutoff = v;
+    } else
       throw core::InputError(file, key, "material '" + name + "': unknown property '" + p +
-                                            "' (rho, E, nu, K0, k_h, k_v, g_a, g_n, g_l, k_rel_min)");
+                                            "' (rho, E, nu, K0, k_h, k_v, g_a, g_n, g_l, k_rel_min, model, c, "
+                                            "phi, psi, sigma_t)");
   }
+  if (m.plastic() && !(m.strength.c0 > 0 || m.strength.phi0 > 0))
+    throw core::InputError(file, key, "material '" + name +
+                                          "': a plastic model needs c > 0 or phi > 0");
+  if (!m.plastic() && has_strength)
+    throw core::InputError(file, key, "material '" + name +
+                                          "': c, phi or psi given for an elastic material; "
+                                          "set model = mohr_coulomb or drucker_prager");
+  if (m.strength.psi > m.strength.phi0)
+    throw core::InputError(file, key, "material '" + name + "': psi must not exceed phi");
   return m;
 }
 
@@ -218,6 +275,24 @@ FemSettings read_settings(const core::Parameters& prm) {
   s.seepage.tolerance = prm.real("fem.seepage.tolerance");
   s.seepage.max_iterations = static_cast<int>(prm.integer("fem.seepage.max_iterations"));
   s.seepage.relaxation = prm.real("fem.seepage.relaxation");
+  s.plasticity.load_steps = static_cast<int>(prm.integer("fem.plasticity.load_steps"));
+  s.plasticity.tolerance = prm.real("fem.plasticity.tolerance");
+  s.plasticity.max_iterations = static_cast<int>(prm.integer("fem.plasticity.max_iterations"));
+  s.plasticity.max_step_cuts = static_cast<int>(prm.integer("fem.plasticity.max_step_cuts"));
+  const std::string match = prm.text("fem.plasticity.dp_match");
+  s.plasticity.dp_match = match == "outer"   ? materials::DruckerPragerMatch::outer
+                          : match == "inner" ? materials::DruckerPragerMatch::inner
+                                             : materials::DruckerPragerMatch::plane_strain;
+  s.factor_of_safety.enabled = prm.boolean("fem.factor_of_safety.enabled");
+  s.factor_of_safety.tolerance = prm.real("fem.factor_of_safety.tolerance");
+  s.factor_of_safety.max_factor = prm.real("fem.factor_of_safety.max_factor");
+  if (s.factor_of_safety.enabled && !s.any_plastic())
+    throw core::InputError(file, "fem.factor_of_safety.enabled",
+                           "strength reduction needs at least one material with model = "
+                           "mohr_coulomb or drucker_prager");
+  if (s.factor_of_safety.enabled && s.method == GeostaticMethod::k0)
+    throw core::InputError(file, "fem.factor_of_safety.enabled",
+                           "strength reduction needs fem.geostatic.method = gravity");
   s.water_table = prm.real("fem.pore_pressure.water_table");
   s.water_density = prm.real("fem.pore_pressure.water_density");
   return s;

@@ -11,9 +11,17 @@
 #include <vector>
 
 #include "core/parameters.h"
+#include "materials/drucker_prager.h"
 #include "materials/van_genuchten.h"
 
 namespace geohazard::fem_init {
+
+/// Stress-strain law of a material region.
+enum class ConstitutiveModel {
+  elastic,        ///< linear elastic (materials/elastic.h)
+  mohr_coulomb,   ///< Mohr-Coulomb with corner returns (materials/mohr_coulomb.h)
+  drucker_prager  ///< Drucker-Prager, match of fem.plasticity.dp_match (materials/drucker_prager.h)
+};
 
 /// Properties of one material region (a gmsh physical surface).
 struct MaterialProperties {
@@ -28,7 +36,11 @@ struct MaterialProperties {
   double k_v = 1e-5;  ///< vertical hydraulic conductivity [m/s]
   /// Retention and relative conductivity (PLAXIS g_a [1/m], g_n, g_l) of the seepage model.
   materials::VanGenuchten retention;
+  ConstitutiveModel model = ConstitutiveModel::elastic;
+  /// Peak strength c'_0 [Pa], phi'_0 and psi [rad], tension cut-off [Pa] of a plastic model.
+  materials::Strength strength;
 
+  bool plastic() const { return model != ConstitutiveModel::elastic; }
   double k0_value() const { return K0 >= 0 ? K0 : nu / (1.0 - nu); }
 };
 
@@ -61,6 +73,23 @@ struct SeepageSettings {
   double relaxation = 0.7;         ///< under-relaxation of the head update [-]
 };
 
+/// Load stepping and Newton iterations of elasto-plastic gravity loading.
+struct PlasticitySettings {
+  int load_steps = 10;        ///< equal increments of gravity (halved on non-convergence)
+  double tolerance = 1e-6;    ///< Newton stop: |residual| / |external load| [-]
+  int max_iterations = 25;    ///< Newton iterations per increment before it is halved
+  int max_step_cuts = 6;      ///< halvings: the loading fails when the smallest increment does
+  materials::DruckerPragerMatch dp_match = materials::DruckerPragerMatch::plane_strain;
+};
+
+/// Strength reduction (Griffiths & Lane 1999): c' and tan(phi') divided by F until gravity
+/// loading no longer converges; F is bracketed and bisected.
+struct FactorOfSafetySettings {
+  bool enabled = false;
+  double tolerance = 0.01;  ///< width of the final bracket [F_stable, F_failed] [-]
+  double max_factor = 5;    ///< largest F tried [-]
+};
+
 struct FemSettings {
   std::string scene_file;  ///< the scene, for messages
   std::string mesh_file;   ///< resolved path of the .geo or .msh
@@ -76,6 +105,14 @@ struct FemSettings {
   double water_table = 0;          ///< z_w of the hydrostatic model [m]
   double solver_tolerance = 1e-12; ///< relative residual of the CG solves [-]
   SeepageSettings seepage;
+  PlasticitySettings plasticity;
+  FactorOfSafetySettings factor_of_safety;
+
+  bool any_plastic() const {
+    for (const auto& m : materials)
+      if (m.plastic()) return true;
+    return false;
+  }
 };
 
 /// Declares the keys of section `fem`.

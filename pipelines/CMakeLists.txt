@@ -31,6 +31,7 @@ add_library(geohazard_pipelines
   verify/bui_collapse.cc
   element_test.cc
   verify/geostatic.cc
+  verify/slope_stability.cc
   ${GEOHAZARD_REVISION_SOURCE}
 )
 add_dependencies(geohazard_pipelines geohazard_git_revision)

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   std::string scene_file, output, restart, format = "prm", case_name;
   std::vector<std::string> overrides;
   int threads = 0, levels = 3;
-  bool overwrite = false, quiet = false, no_plots = false;
+  bool overwrite = false, quiet = false, verbose = false, no_plots = false;
 
   auto* run = app.add_subcommand("run", "run a scene end to end");
   run->add_option("scene", scene_file, "scene file (.prm or .json)")->required();
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   run->add_option("--restart", restart, "continue from an HDF5 checkpoint");
   run->add_flag("--overwrite", overwrite, "replace the contents of a non-empty output directory");
   run->add_flag("--quiet,-q", quiet, "no progress line");
+  run->add_flag("--verbose,-v", verbose, "detail lines (Newton iterations of the FEM stage)");
 
   auto* check = app.add_subcommand("check", "parse and validate a scene, print its stages, modules and fields");
   check->add_option("scene", scene_file, "scene file (.prm or .json)")->required();
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       if (quiet) core::Log::set_level(core::Log::Level::normal);
+      if (verbose) core::Log::set_level(core::Log::Level::verbose);
       pipelines::Scene scene(scene_file, overrides);
       pipelines::RunOptions options;
       options.output_dir = output;

@@ -44,7 +44,7 @@ HYDROSTATIC_TARGET = 0.01
 SETUP_NAMES = {0: "Martin & Moyce (1952)", 1: "Koshizuka & Oka (1996)"}
 KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.csv",
                 "dam-break-residual.csv",
-                "hydrostatic.csv"}
+                "hydrostatic.csv", "fem-slope.csv"}
 # Errors this large are the C++ drivers' stand-in for "undefined" (NaN front, failed run).
 UNDEFINED_ERROR = 1e100
 
@@ -314,6 +314,31 @@ def plot_hydrostatic(directory):
     save(fig, directory, "hydrostatic-error.png")
 
 
+def plot_fem_slope(directory):
+    t = read(directory, "fem-slope.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/slope_stability.cc): level, element size, cells, dofs, wall,
+    # FoS, stable F, failed F, error, passed.
+    size, cells, wall = t.col(1), t.col(2), t.col(4)
+    fos, lo, hi = t.col(5), t.col(6), t.col(7)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.set_xscale("log")
+    ax.errorbar(wall, fos, yerr=[fos - lo, hi - fos], fmt="o-", capsize=3,
+                label="strength reduction: stable / failed bracket")
+    for w, f, h, n in zip(wall, fos, size, cells):
+        ax.annotate("%.2g m, %d cells" % (h, n), (w, f), textcoords="offset points",
+                    xytext=(6, 6), fontsize=8)
+    ax.axhspan(1.37, 1.43, color="0.9", label="target 1.4 +- 0.03")
+    ax.axhline(1.4, color="k", ls="--", lw=1, label="Griffiths & Lane (1999): 1.4")
+    ax.axhline(1.38, color="k", ls=":", lw=1, label="Bishop & Morgenstern: 1.38")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("factor of safety")
+    ax.set_title("Griffiths & Lane Example 1: FoS against run time")
+    ax.legend(fontsize=8)
+    save(fig, directory, "fem-slope.png")
+
+
 def plot_generic(directory, path):
     try:
         t = Table(path)
@@ -352,6 +377,7 @@ def main(argv):
     plot_dam_break_fronts(directory)
     plot_dam_break_residual(directory)
     plot_hydrostatic(directory)
+    plot_fem_slope(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

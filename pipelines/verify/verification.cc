@@ -18,6 +18,7 @@ int verify_hydrostatic(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
+int verify_fem_slope(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -28,6 +29,8 @@ const std::vector<VerificationCase>& verification_cases() {
        verify_k0_column},
       {"fem-k0-column", "FEM: laterally confined elastic column under gravity, stresses against "
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
+      {"fem-slope", "FEM: factor of safety of Griffiths & Lane's (1999) 2:1 slope by strength "
+       "reduction (1.4)", verify_fem_slope},
       {"bui-collapse", "Bui et al. (2008) collapse of a non-cohesive column: toe, wall height, "
        "failure line", verify_bui_collapse},
   };
