@@ -29,6 +29,7 @@ add_library(geohazard_pipelines
   verify/hydrostatic.cc
   verify/k0_column.cc
   verify/bui_collapse.cc
+  verify/vertical_cut.cc
   element_test.cc
   verify/geostatic.cc
   ${GEOHAZARD_REVISION_SOURCE}

@@ -18,6 +18,7 @@ int verify_hydrostatic(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
+int verify_vertical_cut(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -30,6 +31,8 @@ const std::vector<VerificationCase>& verification_cases() {
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
       {"bui-collapse", "Bui et al. (2008) collapse of a non-cohesive column: toe, wall height, "
        "failure line", verify_bui_collapse},
+      {"vertical-cut", "undrained clay (phi = 0): a vertical cut stands at 0.8 H_c and fails at "
+       "1.2 H_c, H_c = 3.83 c_u / gamma", verify_vertical_cut},
   };
   return cases;
 }

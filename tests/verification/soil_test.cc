@@ -9,6 +9,8 @@
 // Bui et al. (2008) collapse (level 0, dp = 0.004 m): the upper-left part of the column keeps
 // its full height at the wall (0.1 m within 2 %). The toe runs out further than the quoted
 // experiment (0.46 m against 0.30-0.35 m): documented in docs/verification.md, not asserted.
+//
+// Vertical cut in undrained clay (level 0, dp = 0.04 m): stands at 0.8 H_c, fails at 1.2 H_c.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,6 +24,7 @@
 #include "sph/sph_stage.h"
 #include "pipelines/verify/bui_collapse.h"
 #include "pipelines/verify/k0_column.h"
+#include "pipelines/verify/vertical_cut.h"
 
 using namespace geohazard;
 using namespace geohazard::pipelines;
@@ -83,6 +86,18 @@ TEST(SoilVerification, BuiCollapseLevel0KeepsTheUpperLeftColumn) {
   EXPECT_NEAR(l.wall_height, 0.1, 0.002);
   // The column collapses and spreads: the toe moves past the initial 0.2 m by at least 50 %.
   EXPECT_GT(l.toe, 0.30);
+}
+
+TEST(SoilVerification, VerticalCutLevel0StandsAt08HcAndFailsAt12Hc) {
+  // Undrained clay, phi = 0, H = 1 m, dp = 0.04 m (1250 soil particles). The criterion of
+  // pipelines/verify/vertical_cut.h: the crest moves less than 5 % of H at 0.8 H_c (it stands)
+  // and more than 10 % of H at 1.2 H_c (it fails).
+  const VerticalCutLevel l = run_vertical_cut_level(options("vertical-cut"), 0);
+  EXPECT_LT(l.low.crest_displacement, cut_stands_below);
+  EXPECT_GT(l.high.crest_displacement, cut_fails_above);
+  // The standing cut is at rest at the end: below the speed a particle gains falling 1 mm,
+  // sqrt(2 g 0.001) = 0.14 m/s, over the whole block (KE = rho A v^2 / 2, A = 2.5 m^2).
+  EXPECT_LT(l.low.final_ke, 0.5 * 2000 * 2.5 * 2 * 9.81 * 0.001);
 }
 
 // Stability cases of the issue: each runs to its end with bounded energy and no NaN. The
