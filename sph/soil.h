@@ -19,6 +19,7 @@
 /// Soil particles are the moving (Kind::fluid) particles of the scene.
 
 #include <string>
+#include <vector>
 
 #include "sph/module.h"
 #include "sph/soil_law.h"
@@ -64,31 +65,35 @@ class SoilModule : public Module {
   void extrapolate_walls(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
   template <class K>
   void momentum_with(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
-  void compute_artificial_stress(ParticleSet& particles) const;
+  void compute_artificial_stress(ParticleSet& particles);
   void read_initial_stress(ParticleSet& particles) const;
 
   Environment env_;
   std::string source_file_;
-  double rho0_;             ///< initial density rho_0 [kg/m3]
-  double c_p_;              ///< P-wave speed [m/s]
+  double rho0_;  ///< initial density rho_0 [kg/m3]
+  double c_p_;   ///< P-wave speed [m/s]
   SoilLaw law_;
-  double k0_;               ///< K0 of the initial stress [-]
+  double k0_;  ///< K0 of the initial stress [-]
   InitialStress initial_stress_;
   std::string initial_stress_file_;
   double alpha_pi_, beta_pi_;  ///< artificial viscosity [-]
   bool artificial_stress_;
-  double as_epsilon_;       ///< artificial stress epsilon [-]
-  double as_eta_;           ///< artificial stress exponent eta [-]
-  double w_dp_;             ///< W(dp) [1/m^dim]
+  double as_epsilon_;  ///< artificial stress epsilon [-]
+  double as_eta_;      ///< artificial stress exponent eta [-]
+  double w_dp_;        ///< W(dp) [1/m^dim]
   bool kernel_correction_;
   Wall wall_;
-  double tan_delta_;        ///< tan of the basal friction angle delta [-]
-  double xi_l_;             ///< local damping coefficient xi_l [-]
-  double c_d_;              ///< viscous damping coefficient C_d [1/s]
-  double dt_ = 0;           ///< time step of the current step (friction limiter) [s]
-  double mu_max_ = 0;       ///< max |mu_ij| of the last interaction [m/s]
+  double tan_delta_;             ///< tan of the basal friction angle delta [-]
+  double xi_l_;                  ///< local damping coefficient xi_l [-]
+  double c_d_;                   ///< viscous damping coefficient C_d [1/s]
+  double dt_ = 0;                ///< time step of the current step (friction limiter) [s]
+  double mu_max_ = 0;            ///< max |mu_ij| of the last interaction [m/s]
   bool geometry_fresh_ = false;  ///< L_i and the wall normals belong to the current positions
   long plastic_updates_ = 0;
+  /// 1 where R_i != 0: the pair term f_ij^eta (R_i + R_j) is evaluated only where one of the
+  /// two is non-zero (with c = 0 the principal stresses are rarely tensile, so this skips the
+  /// kernel value and the power of almost every pair).
+  std::vector<unsigned char> has_artificial_stress_;
 };
 
 }  // namespace geohazard::sph

@@ -17,8 +17,8 @@ constexpr int voigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
 /// only its components normal to the faces j lies behind (free slip, friction): n_j holds one
 /// +-1 per such axis-aligned face, so the normal part is n_jd^2 v_id.
 template <int D>
-inline void relative_velocity(const double* v, const double* normal, std::size_t i,
-                              std::size_t j, bool wall_j, bool slip, double* dv) {
+inline void relative_velocity(const double* v, const double* normal, std::size_t i, std::size_t j,
+                              bool wall_j, bool slip, double* dv) {
   for (int d = 0; d < D; ++d) {
     const double n2 = normal[D * j + d] * normal[D * j + d];
     dv[d] = !wall_j ? v[D * i + d] - v[D * j + d] : slip ? n2 * v[D * i + d] : v[D * i + d];
@@ -190,13 +190,15 @@ void SoilModule::extrapolate_walls(ParticleSet& ps, const NeighbourList& nl, con
   }
 }
 
-void SoilModule::compute_artificial_stress(ParticleSet& ps) const {
+void SoilModule::compute_artificial_stress(ParticleSet& ps) {
   const std::size_t n = ps.n_active();
   const int dim = ps.dim();
   const double* s = ps.data(Field::stress);
   const double* rho = ps.data(Field::density);
   double* R = ps.data(Field::artificial_stress);
   const double eps = as_epsilon_;
+  has_artificial_stress_.resize(n);
+  unsigned char* has = has_artificial_stress_.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double* si = s + 6 * i;
@@ -225,6 +227,8 @@ void SoilModule::compute_artificial_stress(ParticleSet& ps) const {
       for (int a = 0; a < 3; ++a)
         for (int b = a; b < 3; ++b) Ri[voigt[a][b]] = Rm(a, b);
     }
+    has[i] = 0;
+    for (int c = 0; c < 6; ++c) has[i] |= Ri[c] != 0.0;
   }
 }
 
@@ -247,6 +251,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const double* rho = ps.data(Field::density);
   const double* s = ps.data(Field::stress);
   const double* R = artificial_stress_ ? ps.data(Field::artificial_stress) : nullptr;
+  const unsigned char* has_r = artificial_stress_ ? has_artificial_stress_.data() : nullptr;
   const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
   const double* normal = ps.data(Field::wall_normal);
   double* acc = ps.data(Field::acceleration);
@@ -307,15 +312,16 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       const double pi_ij = (-alpha_c * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
       mu_i = std::max(mu_i, -mu);
       const double inv_rho_j2 = 1.0 / (rho_j * rho_j);
+      const bool with_r = R && (has_r[i] || has_r[j]);
       double f_eta = 0;
-      if (R) {
+      if (with_r) {
         const double f = kernel.w(r) * inv_w_dp;
         f_eta = f > 0 ? std::exp(as_eta * std::log(f)) : 0.0;
       }
       double T[6];
       for (int c = 0; c < 6; ++c) {
         T[c] = Si[c] + s[6 * j + c] * inv_rho_j2 - (c < 3 ? pi_ij : 0.0);
-        if (R) T[c] += f_eta * (Ri[c] + R[6 * j + c]);
+        if (with_r) T[c] += f_eta * (Ri[c] + R[6 * j + c]);
       }
       double f[D];
       for (int a2 = 0; a2 < D; ++a2) {
