@@ -10,6 +10,8 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
                                      -> dam-break-fronts.png  (front Z(T) against experiment)
   dam-break-residual.csv             -> dam-break-residual.png (back-wall height H(tau))
   hydrostatic.csv                    -> hydrostatic-error.png (error against wall time)
+  bui-collapse-profile.csv           -> bui-collapse-profile.png (final free surface per dp)
+  vertical-cut.csv                   -> vertical-cut.png (crest displacement at 0.8, 1.2 H_c)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -44,7 +46,11 @@ HYDROSTATIC_TARGET = 0.01
 SETUP_NAMES = {0: "Martin & Moyce (1952)", 1: "Koshizuka & Oka (1996)"}
 KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.csv",
                 "dam-break-residual.csv",
-                "hydrostatic.csv"}
+                "hydrostatic.csv", "bui-collapse-profile.csv"}
+# Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
+BUI_TOE_BAND = (0.30, 0.35)
+BUI_PHI = 19.8
+VERTICAL_CUT_STANDS, VERTICAL_CUT_FAILS = 0.05, 0.10
 # Errors this large are the C++ drivers' stand-in for "undefined" (NaN front, failed run).
 UNDEFINED_ERROR = 1e100
 
@@ -314,6 +320,52 @@ def plot_hydrostatic(directory):
     save(fig, directory, "hydrostatic-error.png")
 
 
+def plot_bui_profile(directory):
+    t = read(directory, "bui-collapse-profile.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/bui_collapse.cc): x, then the final surface height per level.
+    x = t.col(0)
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    ax.plot([0, 0.2, 0.2], [0.1, 0.1, 0], "k-", lw=1, label="initial column")
+    for k in range(1, len(t.names)):
+        h = t.col(k)
+        ax.step(x, np.where(h > 0, h, np.nan), where="mid", label=t.names[k].replace(" [m]", ""))
+    ax.axvspan(*BUI_TOE_BAND, color="0.85", label="quoted experimental toe 0.30-0.35 m")
+    beta = np.radians(45 + BUI_PHI / 2)
+    ax.plot([0.2 - 0.1 / np.tan(beta), 0.2], [0.1, 0], "k:", lw=1,
+            label="45 + phi/2 = %.1f deg from the column toe" % np.degrees(beta))
+    ax.set_xlabel("distance from the wall x [m]")
+    ax.set_ylabel("final surface [m]")
+    ax.set_title("Bui et al. (2008) collapse: final free surface at t = 1 s")
+    ax.set_xlim(0, 0.5)
+    ax.set_ylim(0, 0.12)
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right")
+    save(fig, directory, "bui-collapse-profile.png")
+
+
+def plot_vertical_cut(directory):
+    t = read(directory, "vertical-cut.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/vertical_cut.cc): level, dp, particles, steps, wall, error,
+    # c_u(0.8), crest(0.8), max(0.8), KE(0.8), c_u(1.2), crest(1.2), max(1.2), KE(1.2), passed.
+    dp = t.col(1)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogx(dp, t.col(7), "o-", label="H = 0.8 H_c")
+    ax.semilogx(dp, t.col(11), "s-", label="H = 1.2 H_c")
+    ax.axhline(VERTICAL_CUT_STANDS, color="g", ls="--", lw=1, label="stands below 5 % of H")
+    ax.axhline(VERTICAL_CUT_FAILS, color="r", ls="--", lw=1, label="fails above 10 % of H")
+    ax.set_xlabel("dp [m]")
+    ax.set_ylabel("crest displacement / H after 1.5 s")
+    ax.yaxis.set_major_formatter(ticker.FuncFormatter(percent))
+    ax.set_title("Vertical cut in undrained clay, H_c = 3.83 c_u / gamma")
+    ax.invert_xaxis()
+    ax.legend()
+    save(fig, directory, "vertical-cut.png")
+
+
 def plot_generic(directory, path):
     try:
         t = Table(path)
@@ -352,6 +404,8 @@ def main(argv):
     plot_dam_break_fronts(directory)
     plot_dam_break_residual(directory)
     plot_hydrostatic(directory)
+    plot_bui_profile(directory)
+    plot_vertical_cut(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

@@ -12,8 +12,8 @@
 namespace geohazard::pipelines {
 
 namespace {
-constexpr double reference_toe = 0.325;  ///< middle of the quoted 0.30-0.35 m [m] (check)
-constexpr double target = 0.15;          ///< toe within 15 % (verification_cases.md)
+constexpr double reference_toe = 0.325;       ///< middle of the quoted 0.30-0.35 m [m] (check)
+constexpr double target = 0.15;               ///< toe within 15 % (verification_cases.md)
 constexpr double height = 0.1, length = 0.2;  ///< initial column [m]
 }  // namespace
 
@@ -32,18 +32,24 @@ BuiLevel run_bui_level(const VerifyOptions& options, int level,
     const auto& ps = initial.sph_stage()->particles();
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.kind()[i] == sph::Kind::fluid)
-        x0[ps.id()[i]] = {ps.data(sph::Field::position)[2 * i], ps.data(sph::Field::position)[2 * i + 1]};
+        x0[ps.id()[i]] = {ps.data(sph::Field::position)[2 * i],
+                          ps.data(sph::Field::position)[2 * i + 1]};
   }
-  const CaseRun run = run_case(options, scene_file, all, "bui-collapse-level" + std::to_string(level));
+  const CaseRun run =
+      run_case(options, scene_file, all, "bui-collapse-level" + std::to_string(level));
   const auto& ps = run.scene->sph_stage()->particles();
   const double* x = ps.data(sph::Field::position);
   BuiLevel out;
+  out.profile.assign(bui_profile_bins, 0.0);
   // Failure line: in each initial row, the largest initial x of a particle that moved less than
   // 0.05 H; a straight-line fit of those points over 0.2 H < y < 0.9 H gives the angle.
   std::map<long, double> edge;
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
     out.toe = std::max(out.toe, x[2 * i] + 0.5 * dp);
+    const long bin = std::lround(std::floor(x[2 * i] / bui_profile_bin));
+    if (bin >= 0 && bin < bui_profile_bins)
+      out.profile[bin] = std::max(out.profile[bin], x[2 * i + 1] + 0.5 * dp);
     if (x[2 * i] < 0.02) out.wall_height = std::max(out.wall_height, x[2 * i + 1] + 0.5 * dp);
     const auto& p0 = x0.at(ps.id()[i]);
     const double u = std::hypot(x[2 * i] - p0[0], x[2 * i + 1] - p0[1]);
@@ -73,9 +79,16 @@ BuiLevel run_bui_level(const VerifyOptions& options, int level,
 int verify_bui_collapse(const VerifyOptions& options) {
   std::vector<LevelResult> levels;
   std::vector<std::vector<double>> rows;
+  std::vector<std::vector<double>> profiles(bui_profile_bins);
+  std::vector<std::string> profile_header = {"x [m]"};
+  for (int b = 0; b < bui_profile_bins; ++b) profiles[b].push_back((b + 0.5) * bui_profile_bin);
   for (int k = 0; k < options.levels; ++k) {
     const BuiLevel l = run_bui_level(options, k);
     levels.push_back(l.result);
+    std::ostringstream column;
+    column << "height dp " << l.result.dp << " [m]";
+    profile_header.push_back(column.str());
+    for (int b = 0; b < bui_profile_bins; ++b) profiles[b].push_back(l.profile[b]);
     rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
                     l.result.wall_seconds, l.result.error, l.toe, l.wall_height, l.failure_angle,
                     l.dt, l.result.passed ? 1.0 : 0.0});
@@ -88,10 +101,10 @@ int verify_bui_collapse(const VerifyOptions& options) {
     core::Log::info(m.str());
   }
   write_table(options.output_dir + "/bui-collapse.csv",
-              {"level", "dp [m]", "particles", "steps", "wall [s]",
-               "error (|toe - 0.325|/0.325)", "toe [m]", "height at wall [m]",
-               "failure line [deg]", "dt [s]", "passed"},
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "error (|toe - 0.325|/0.325)",
+               "toe [m]", "height at wall [m]", "failure line [deg]", "dt [s]", "passed"},
               rows);
+  write_table(options.output_dir + "/bui-collapse-profile.csv", profile_header, profiles);
   return levels.back().passed ? 0 : 1;
 }
 
