@@ -14,3 +14,12 @@ foreach(kind benchmark benchmark-quick)
     USES_TERMINAL
     COMMENT "CaseDambreakVal2D benchmark (bench/run_benchmarks.py ${extra})")
 endforeach()
+# The SPH soil module on the Bui et al. (2008) collapse at about 40k and 160k particles, against
+# water at the same counts (bench/run_soil_benchmarks.py; a few minutes on an idle machine):
+#   cmake --build <build dir> --target benchmark-soil
+add_custom_target(benchmark-soil
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_soil_benchmarks.py --binary $<TARGET_FILE:geohazard>
+  DEPENDS geohazard
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  USES_TERMINAL
+  COMMENT "Bui collapse soil benchmark against water (bench/run_soil_benchmarks.py)")

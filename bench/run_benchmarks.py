@@ -478,9 +478,16 @@ def write_markdown(path, rows, args, started):
         "", "Raw figures of every run: `%s`." % shown_path(args.csv),
         ""]
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    # Keep the soil section of bench/run_soil_benchmarks.py, which this script does not measure.
+    kept = ""
+    if os.path.exists(path):
+        old = open(path).read()
+        begin = old.find("<!-- soil-benchmark:begin")
+        if begin >= 0:
+            kept = "\n" + old[begin:]
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines) + kept)
     os.replace(tmp, path)
 
 

@@ -1,0 +1,145 @@
+#!/usr/bin/python3
+"""Benchmark of the SPH soil module on the Bui et al. (2008) collapse, against water.
+
+Runs `geohazard run pipelines/scenes/bui-collapse.prm` (Drucker-Prager soil) at about 40k and
+160k particles and `geohazard run bench/dambreak-val2d.prm` (water, the CaseDambreakVal2D of
+bench/run_benchmarks.py) at the same particle counts, each for a fixed number of steps on 1 and
+2 threads, and compares the particle-steps per second: the issue's target is soil at least half
+of water at the same particle count and thread count. Writes its section of docs/performance.md
+(between the soil-benchmark markers; the water section of run_benchmarks.py is left as it is)
+and bench/soil_results.csv (one row per run, the columns of bench/results.csv).
+
+Particle spacings: dp must divide the Bui tank (0.5 m x 0.16 m) and column (0.2 m x 0.1 m), so
+dp = 0.02 m / n; n = 27 gives 39,789 particles and n = 55 gives 158,033. The water tank (4 m x
+3 m) takes dp = 1 m / m; m = 134 gives 39,950 and m = 276 gives 160,650.
+
+Examples:
+  bench/run_soil_benchmarks.py                    # the benchmark (a few minutes, idle machine)
+  bench/run_soil_benchmarks.py --quick            # 40k only, 50 steps, 1 thread: the harness
+  bench/run_soil_benchmarks.py --threads 1 --binary build-c/pipelines/geohazard
+
+Wall times are only meaningful on an otherwise idle machine: each row records the CPU load of
+other processes during the run ('other load'), as run_benchmarks.py does.
+"""
+
+import argparse
+import datetime
+import os
+import re
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_benchmarks as rb  # noqa: E402  (the runner, CSV columns and formatting)
+
+REPO = rb.REPO
+SOIL_SCENE = os.path.join(REPO, "pipelines", "scenes", "bui-collapse.prm")
+WATER_SCENE = rb.SCENE
+DEFAULT_CSV = os.path.join(REPO, "bench", "soil_results.csv")
+BEGIN = "<!-- soil-benchmark:begin (written by bench/run_soil_benchmarks.py) -->"
+END = "<!-- soil-benchmark:end -->"
+# (label, soil dp, water dp, steps)
+LEVELS = [("40k", 0.02 / 27, 1.0 / 134, 400), ("160k", 0.02 / 55, 1.0 / 276, 100)]
+TARGET_RATIO = 0.5  # soil particle-steps/s >= half of water's
+
+
+def run(binary, workdir, scene, material, dp, steps, threads):
+    rb.SCENE = scene
+    row = rb.run_one(binary, workdir, material, dp, steps, threads)
+    row["run"] = material
+    return row
+
+
+def section(rows, args, started, pairs):
+    out = [BEGIN, "", "## SPH soil: the Bui et al. (2008) collapse against water", ""]
+    out.append("Written by `bench/run_soil_benchmarks.py` on %s; binary `%s`, git revision %s; "
+               "machine: %s." % (started.strftime("%Y-%m-%d %H:%M"), rb.shown_path(args.binary),
+                                  next((r["git revision"] for r in rows if r["git revision"]),
+                                       "unknown"), rb.machine()))
+    out.append("")
+    out.append(
+        "Soil: `pipelines/scenes/bui-collapse.prm` (Drucker-Prager, plane-strain match, artificial "
+        "viscosity and stress, no-slip dummy walls, Wendland C2 with h = 1.5 dp) from its K0 "
+        "state, for a fixed number of steps from release. Water: `bench/dambreak-val2d.prm`, the "
+        "scene of the section above, at the spacing that gives the same particle count. Both "
+        "write no files inside the loop. The rate is particles (moving and wall) times steps over "
+        "the time loop's wall time less its output time, as in the water section; on 2 threads "
+        "it is wall-clock time. 'Other load' is the CPU other processes took during the run, in "
+        "cores: figures with more than %.1f core of other load were measured on a shared "
+        "machine and are slower than an idle one would give." % rb.BUSY_WARNING)
+    out.append("")
+    out.append("| material | dp [m] | particles | threads | steps | loop [s] | "
+               "particle-steps/s | cost per particle-step [ns] | other load [cores] |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        if not rb.succeeded(r):
+            out.append("| %s | %.6g | – | %d | – | – | run failed (%s) | – | – |"
+                       % (r["run"], r["dp [m]"], r["threads"], r["termination"]))
+            continue
+        out.append("| %s | %.6g | {:,} | %d | %d | %.2f | %s | %.0f | %s |".format(r["particles"])
+                   % (r["run"], r["dp [m]"], r["threads"], r["steps"], r["wall time loop [s]"],
+                      rb.mega(r["particle-steps per second"]), r["cost per particle-step [ns]"],
+                      rb.fmt(r["other processes' CPU load [cores]"], "%.2f")))
+    out.append("")
+    out.append("| particles (soil / water) | threads | soil particle-steps/s | water "
+               "particle-steps/s | soil / water | target ≥ %.1f |" % TARGET_RATIO)
+    out.append("|---|---:|---:|---:|---:|---|")
+    for label, threads, soil, water in pairs:
+        if soil is None or water is None:
+            out.append("| %s | %d | – | – | – | not measured |" % (label, threads))
+            continue
+        ratio = soil["particle-steps per second"] / water["particle-steps per second"]
+        out.append("| {:,} / {:,} | %d | %s | %s | %.2f | %s |".format(
+            soil["particles"], water["particles"]) % (
+            threads, rb.mega(soil["particle-steps per second"]),
+            rb.mega(water["particle-steps per second"]), ratio,
+            rb.status(ratio >= TARGET_RATIO)))
+    out.append("")
+    out.append("Raw figures of every run: `bench/soil_results.csv`.")
+    out.append("")
+    out.append(END)
+    return "\n".join(out) + "\n"
+
+
+def write_section(path, text):
+    """Replaces the soil section of path (or appends it), leaving the rest as it is."""
+    old = open(path).read() if os.path.exists(path) else ""
+    pattern = re.compile(re.escape(BEGIN) + ".*?" + re.escape(END) + "\n?", re.S)
+    new = pattern.sub(lambda _: text, old) if pattern.search(old) else \
+        old.rstrip("\n") + "\n\n" + text
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(new)
+    os.replace(tmp, path)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--binary", default=rb.DEFAULT_BINARY)
+    p.add_argument("--threads", default="1,2", help="comma-separated thread counts")
+    p.add_argument("--quick", action="store_true", help="40k only, 50 steps, 1 thread")
+    p.add_argument("--markdown", default=rb.DEFAULT_MARKDOWN)
+    p.add_argument("--csv", default=DEFAULT_CSV)
+    args = p.parse_args()
+    threads = [int(t) for t in args.threads.split(",")]
+    levels = LEVELS
+    if args.quick:
+        levels, threads = [(LEVELS[0][0], LEVELS[0][1], LEVELS[0][2], 50)], [1]
+    started = datetime.datetime.now()
+    rows, pairs = [], []
+    with tempfile.TemporaryDirectory(prefix="geohazard-soil-bench-") as work:
+        for label, dp_soil, dp_water, steps in levels:
+            for T in threads:
+                soil = run(args.binary, work, SOIL_SCENE, "soil", dp_soil, steps, T)
+                water = run(args.binary, work, WATER_SCENE, "water", dp_water, steps, T)
+                rows += [soil, water]
+                pairs.append((label, T, soil if rb.succeeded(soil) else None,
+                              water if rb.succeeded(water) else None))
+    rb.write_csv(args.csv, rows)
+    write_section(args.markdown, section(rows, args, started, pairs))
+    print("wrote %s and the soil section of %s" % (args.csv, args.markdown))
+    return 0 if all(s and w for _, _, s, w in pairs) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
