@@ -1,8 +1,8 @@
 #pragma once
 /// Vertical cut in undrained clay (phi = 0): the critical height of an unsupported vertical cut
-/// is H_c = 3.83 c_u / gamma (Fellenius toe circle; limit-analysis bounds 3.77-3.83 for a Tresca
-/// material without a tension cut-off, shared verification_cases.md). A cut at 0.8 H_c must
-/// stand and one at 1.2 H_c must fail. The scene (pipelines/scenes/vertical-cut.prm) keeps the
+/// is H_c = 3.83 c_u / gamma (Fellenius toe circle; limit-analysis bounds 3.83-4 quoted in the
+/// shared verification_cases.md). A cut at 0.8 H_c must stand and one at 1.2 H_c must fail.
+/// The scene (pipelines/scenes/vertical-cut.prm) keeps the
 /// height H = 1 m and gamma = rho g; the driver sets c_u = gamma H / (3.83 r) for r = H / H_c.
 
 #include "pipelines/verify/verification.h"
