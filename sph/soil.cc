@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/hdf5_file.h"
+#include "core/log.h"
 #include "core/parameters.h"
 
 namespace geohazard::sph {
@@ -45,9 +46,12 @@ materials::DruckerPragerMatch read_match(const core::Parameters& prm) {
 
 [[maybe_unused]] const char* match_name(materials::DruckerPragerMatch m) {
   switch (m) {
-    case materials::DruckerPragerMatch::outer: return "outer";
-    case materials::DruckerPragerMatch::inner: return "inner";
-    default: return "plane_strain";
+    case materials::DruckerPragerMatch::outer:
+      return "outer";
+    case materials::DruckerPragerMatch::inner:
+      return "inner";
+    default:
+      return "plane_strain";
   }
 }
 }  // namespace
@@ -76,7 +80,8 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
   s.add_selection(section, "softening", "none", "none|linear|exponential",
                   "strain softening of c' and tan(phi') against the accumulated deviatoric "
                   "plastic strain (materials/strength.h)");
-  s.add_real(section, "residual_cohesion", 0, 0, 1e9, "Pa", "residual cohesion c'_r (softening only)");
+  s.add_real(section, "residual_cohesion", 0, 0, 1e9, "Pa",
+             "residual cohesion c'_r (softening only)");
   s.add_real(section, "residual_friction_angle", 0, 0, 70, "deg",
              "residual friction angle phi'_r (softening only)");
   s.add_real(section, "softening_strain", 0.1, 1e-9, 1e3, "-",
@@ -142,8 +147,9 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
   k0_ = prm.real("sph.soil.k0");
   if (k0_ == 0) k0_ = el.k0();
   const std::string init = prm.text("sph.soil.initial_stress");
-  initial_stress_ = init == "zero" ? InitialStress::zero
-                    : init == "file" ? InitialStress::file : InitialStress::k0;
+  initial_stress_ = init == "zero"   ? InitialStress::zero
+                    : init == "file" ? InitialStress::file
+                                     : InitialStress::k0;
   initial_stress_file_ = prm.text("sph.soil.initial_stress_file");
   if (initial_stress_ == InitialStress::file) {
     if (initial_stress_file_.empty())
@@ -163,15 +169,18 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
   with_kernel(env_, [&](const auto& k) { w_dp_ = k.w(env_.dp); });
   kernel_correction_ = prm.boolean("sph.soil.kernel_correction");
   const std::string wall = prm.text("sph.soil.wall_condition");
-  wall_ = wall == "free_slip" ? Wall::free_slip : wall == "friction" ? Wall::friction : Wall::no_slip;
+  wall_ = wall == "free_slip"  ? Wall::free_slip
+          : wall == "friction" ? Wall::friction
+                               : Wall::no_slip;
   tan_delta_ = std::tan(prm.real("sph.soil.wall_friction_angle") * degree);
   xi_l_ = prm.real("sph.soil.local_damping");
   c_d_ = prm.real("sph.soil.viscous_damping");
 }
 
 std::vector<Field> SoilModule::fields() const {
-  std::vector<Field> f{Field::pressure,       Field::acceleration,   Field::density_rate,
-                       Field::stress,         Field::plastic_strain, Field::volumetric_plastic_strain,
+  std::vector<Field> f{Field::pressure,          Field::acceleration,
+                       Field::density_rate,      Field::stress,
+                       Field::plastic_strain,    Field::volumetric_plastic_strain,
                        Field::velocity_gradient, Field::wall_normal};
   if (kernel_correction_) f.push_back(Field::kernel_correction);
   if (artificial_stress_) f.push_back(Field::artificial_stress);
@@ -195,15 +204,49 @@ void SoilModule::initialize(ParticleSet& ps) {
     s[6 * i + up] = sv;
   }
   if (initial_stress_ == InitialStress::file) read_initial_stress(ps);
-  for (std::size_t i = 0; i < n; ++i) ps.data(Field::pressure)[i] =
-      -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
+  warn_inadmissible_initial_stress(ps);
+  for (std::size_t i = 0; i < n; ++i)
+    ps.data(Field::pressure)[i] = -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
+}
+
+void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) const {
+#ifndef GEOHAZARD_SOIL_NO_DP
+  if (law_.model() != SoilLaw::Model::drucker_prager || initial_stress_ == InitialStress::zero)
+    return;
+  // A K0 below the active ratio (or a file state beyond the cone) is not an equilibrium the soil
+  // can hold: every such particle is returned to the cone in the first step, a sudden loss of
+  // stress that the scene did not ask for.
+  const auto& dp = law_.drucker_prager();
+  const double* s = ps.data(Field::stress);
+  std::size_t outside = 0, soil = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::fluid) continue;
+    ++soil;
+    const double* si = s + 6 * i;
+    materials::Tensor2 t;
+    t << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
+    const double scale = std::abs(materials::trace(t)) + std::sqrt(materials::j2(t)) + dp.k_c(0);
+    if (dp.yield_function(t, 0.0) > 1e-9 * scale) ++outside;
+  }
+  if (outside == 0) return;
+  std::ostringstream m;
+  m << (initial_stress_ == InitialStress::k0 ? "sph.soil.k0 = " + std::to_string(k0_)
+                                             : "sph.soil.initial_stress_file")
+    << ": the initial stress of " << outside << " of " << soil
+    << " soil particles lies outside the Drucker-Prager yield surface; they yield in the first "
+       "step (for c = 0 a K0 below the active ratio (1 - sin phi) / (1 + sin phi) does this)";
+  core::Log::warning(m.str());
+#else
+  (void)ps;
+#endif
 }
 
 void SoilModule::read_initial_stress(ParticleSet& ps) const {
   const std::string& path = initial_stress_file_;
   core::Hdf5Reader in(path);
   if (!in.has("stress"))
-    throw core::InputError(path, "stress", "dataset 'stress' (6 values per soil particle) not found");
+    throw core::InputError(path, "stress",
+                           "dataset 'stress' (6 values per soil particle) not found");
   const std::vector<double> data = in.read_real("stress");
   // Soil particles in id order.
   std::vector<std::pair<std::int32_t, std::size_t>> soil;
@@ -285,9 +328,10 @@ double SoilModule::stable_time_step(const ParticleSet& ps) const {
 
 nlohmann::json SoilModule::report() const {
   const auto& el = law_.elasticity();
-  nlohmann::json law = {{"model", law_.model() == SoilLaw::Model::elastic ? "elastic" : "drucker_prager"},
-                        {"youngs_modulus [Pa]", el.E},
-                        {"poisson_ratio", el.nu}};
+  nlohmann::json law = {
+      {"model", law_.model() == SoilLaw::Model::elastic ? "elastic" : "drucker_prager"},
+      {"youngs_modulus [Pa]", el.E},
+      {"poisson_ratio", el.nu}};
 #ifndef GEOHAZARD_SOIL_NO_DP
   if (law_.model() == SoilLaw::Model::drucker_prager) {
     const auto& dp = law_.drucker_prager();
@@ -322,7 +366,8 @@ nlohmann::json SoilModule::report() const {
           {"artificial_stress_eta", as_eta_},
           {"kernel_correction", kernel_correction_},
           {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
-                             : wall_ == Wall::no_slip ? "no_slip" : "friction"},
+                             : wall_ == Wall::no_slip ? "no_slip"
+                                                      : "friction"},
           {"wall_friction_angle [deg]", std::atan(tan_delta_) / degree},
           {"local_damping xi_l", xi_l_},
           {"viscous_damping C_d [1/s]", c_d_},

@@ -67,6 +67,8 @@ class SoilModule : public Module {
   void momentum_with(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
   void compute_artificial_stress(ParticleSet& particles);
   void read_initial_stress(ParticleSet& particles) const;
+  /// Logs a warning naming the key when the initial stress lies outside the yield surface.
+  void warn_inadmissible_initial_stress(const ParticleSet& particles) const;
 
   Environment env_;
   std::string source_file_;
