@@ -17,16 +17,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json run_with_ranks(int ranks, const fs::path& root) {
+nlohmann::json run_with_ranks(int ranks, const fs::path& root, const std::string& scene,
+                              const std::string& settings) {
   const fs::path out = root / ("np" + std::to_string(ranks));
   fs::remove_all(out);
   // CI runs as root; more ranks than cores need --oversubscribe.
   const std::string cmd =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np " +
       std::to_string(ranks) + " '" + GEOHAZARD_BINARY + "' run '" + GEOHAZARD_SOURCE_DIR +
-      "/pipelines/scenes/fem-k0-column.prm' --quiet --output '" + out.string() +
-      "' --set fem.refinements=2 --set fem.pore_pressure.model=hydrostatic"
-      " --set fem.pore_pressure.water_table=6.3 > '" + (root / "log.txt").string() + "' 2>&1";
+      "/pipelines/scenes/" + scene + "' --quiet --output '" + out.string() + "' " + settings +
+      " > '" + (root / "log.txt").string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
   std::ifstream in(out / "run.json");
@@ -41,8 +41,12 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
     GTEST_SKIP() << "mpirun is not installed (Debian: openmpi-bin)";
   const fs::path root = fs::path(testing::TempDir()) / ("fem_mpi_test-" + std::to_string(getpid()));
   fs::create_directories(root);
-  const nlohmann::json one = run_with_ranks(1, root);
-  const nlohmann::json two = run_with_ranks(2, root);
+  const std::string column = "fem-k0-column.prm";
+  const std::string settings =
+      "--set fem.refinements=2 --set fem.pore_pressure.model=hydrostatic --set "
+      "fem.pore_pressure.water_table=6.3";
+  const nlohmann::json one = run_with_ranks(1, root, column, settings);
+  const nlohmann::json two = run_with_ranks(2, root, column, settings);
   ASSERT_FALSE(one.is_null());
   ASSERT_FALSE(two.is_null());
   EXPECT_EQ(one["mpi ranks"], 1);
@@ -65,6 +69,37 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem_0000.0.vtu"));
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem_0000.1.vtu"));
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem.pvd"));
+  std::error_code ec;
+  fs::remove_all(root, ec);
+}
+
+// Elasto-plastic gravity loading of the Griffiths & Lane slope (2 m elements, a fifth of the
+// points yield): Newton's iterations on two ranks follow the same path, so the fields agree to
+// far below the Newton tolerance (1e-6 of the weight); 1e-7 relative is asserted.
+TEST(FemMpi, TwoRanksGiveTheElastoPlasticFieldsOfOne) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "mpirun is not installed (Debian: openmpi-bin)";
+  const fs::path root =
+      fs::path(testing::TempDir()) / ("fem_mpi_plastic_test-" + std::to_string(getpid()));
+  fs::create_directories(root);
+  const std::string slope = "griffiths-lane-slope.prm";
+  const std::string settings =
+      "--set fem.refinements=0 --set fem.mesh_size_factor=2 --set "
+      "fem.factor_of_safety.enabled=false";
+  const nlohmann::json one = run_with_ranks(1, root, slope, settings);
+  const nlohmann::json two = run_with_ranks(2, root, slope, settings);
+  ASSERT_FALSE(one.is_null());
+  ASSERT_FALSE(two.is_null());
+  EXPECT_GT(one["elasto-plastic loading"]["yielding share of quadrature points"].get<double>(), 0.1);
+  EXPECT_NEAR(one["elasto-plastic loading"]["yielding share of quadrature points"].get<double>(),
+              two["elasto-plastic loading"]["yielding share of quadrature points"].get<double>(),
+              1e-12);
+  for (const char* key : {"displacement L2 norm [m^2]", "max nodal displacement [m]",
+                          "integral stress_eff_xx [Pa m^2]", "integral stress_eff_yy [Pa m^2]",
+                          "integral stress_eff_zz [Pa m^2]", "integral stress_eff_xy [Pa m^2]"}) {
+    const double a = one[key].get<double>(), b = two[key].get<double>();
+    EXPECT_LE(std::abs(a - b), 1e-7 * std::abs(a)) << key << ": " << a << " (1 rank) vs " << b;
+  }
   std::error_code ec;
   fs::remove_all(root, ec);
 }
