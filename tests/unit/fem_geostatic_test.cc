@@ -3,14 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 
 #include "fem_test_support.h"
 #include "test_support.h"
 
 using namespace geohazard;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -18,10 +16,7 @@ const auto* mpi_environment =
     testing::AddGlobalTestEnvironment(new testing_support::MpiEnvironment);
 
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / "fem_geostatic_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
+  return testing_support::scratch_dir("fem_geostatic_test", name);
 }
 
 constexpr double g = 9.81;

@@ -2,17 +2,15 @@
 // K0 procedure against the linear closed form, and the top settlement rho g H^2 / (2 M).
 #include <gtest/gtest.h>
 
+#include "../mpi_environment.h"
 #include "fem_init/fem_stage.h"
 #include "pipelines/verify/geostatic.h"
 
 using namespace geohazard::pipelines;
 
 namespace {
-class MpiEnvironment : public testing::Environment {
- public:
-  void TearDown() override { geohazard::fem_init::finalize_mpi(); }
-};
-const auto* mpi_environment = testing::AddGlobalTestEnvironment(new MpiEnvironment);
+const auto* mpi_environment =
+    testing::AddGlobalTestEnvironment(new geohazard::testing_support::MpiEnvironment);
 }  // namespace
 
 TEST(K0Column, StressesMatchTheLinearClosedFormTo1e8) {

@@ -2,17 +2,15 @@
 // of safety by strength reduction against the published 1.4.
 #include <gtest/gtest.h>
 
+#include "../mpi_environment.h"
 #include "fem_init/fem_stage.h"
 #include "pipelines/verify/slope_stability.h"
 
 using namespace geohazard::pipelines;
 
 namespace {
-class MpiEnvironment : public testing::Environment {
- public:
-  void TearDown() override { geohazard::fem_init::finalize_mpi(); }
-};
-const auto* mpi_environment = testing::AddGlobalTestEnvironment(new MpiEnvironment);
+const auto* mpi_environment =
+    testing::AddGlobalTestEnvironment(new geohazard::testing_support::MpiEnvironment);
 }  // namespace
 
 TEST(FemSlope, GriffithsLaneExampleOneFactorOfSafety) {
