@@ -202,6 +202,17 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
           << t.max_displacement << ',' << t.yielding_share << ',' << t.seconds << '\n';
     core::write_file_atomically(dir + "/factor_of_safety.csv", csv.str());
   }
+  if (m.seepage) {
+    const auto line = m.seepage->phreatic_line();  // gathered on rank 0
+    if (mpi_rank() == 0) {
+      std::ostringstream csv;
+      csv << "# points where the pressure head psi = 0 crosses a mesh edge, sorted by x\n"
+             "x_m,z_m\n";
+      csv.precision(10);
+      for (const auto& p : line) csv << p[0] << ',' << p[1] << '\n';
+      core::write_file_atomically(dir + "/phreatic_line.csv", csv.str());
+    }
+  }
   const double output_seconds = seconds_since(t1);
 
   const GeostaticSummary& s = m.geostatic->summary();
@@ -238,12 +249,18 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
     const SeepageSummary& q = m.seepage->summary();
     nlohmann::ordered_json sp;
     sp["head dofs"] = q.n_dofs;
-    sp["picard iterations"] = q.iterations;
+    sp["method"] = q.newton ? "newton" : "picard";
+    sp["iterations"] = q.iterations;
+    if (q.newton) {
+      sp["newton steps"] = q.newton_steps;
+      sp["line search halvings"] = q.line_search_cuts;
+    }
     sp["last head change / head range"] = q.last_change;
     sp["wall time [s]"] = seepage_seconds;
     for (const auto& [name, inflow] : q.inflow) sp["inflow " + name + " [m^2/s]"] = inflow;
     sp["seepage face wetted length [m]"] = q.seepage_face_length;
     sp["seepage face exit height [m]"] = q.seepage_exit_height;
+    sp["phreatic line"] = "fem/phreatic_line.csv";
     r["seepage"] = sp;
   }
   r["wall time output [s]"] = output_seconds;
@@ -257,6 +274,10 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   r["integral pore_pressure [Pa m^2]"] = s.pore_pressure_integral;
   r["paraview"] = "fem/fem.pvd";
   return r;
+}
+
+std::vector<double> FemStage::nodal_heads() const {
+  return impl_->seepage ? impl_->seepage->nodal_heads() : std::vector<double>{};
 }
 
 std::vector<double> FemStage::quadrature_stresses() const {

@@ -51,6 +51,9 @@ class FemStage {
   /// Effective stress at the quadrature points of the locally owned cells after run(): x, y
   /// [m], sigma'_xx, yy, zz, xy [Pa], p [Pa]: 7 numbers per point (verification and tests).
   std::vector<double> quadrature_stresses() const;
+  /// Total head at the locally owned nodes of the seepage mesh after run(): x, y [m], h [m]: 3
+  /// numbers per node; empty without steady seepage (verification and tests).
+  std::vector<double> nodal_heads() const;
 
  private:
   struct Impl;

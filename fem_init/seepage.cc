@@ -5,6 +5,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -41,27 +42,96 @@ const MaterialProperties& Seepage::material(unsigned id) const { return material
 
 void Seepage::run() {
   setup_system();
+  summary_.newton = settings_.seepage.method == SeepageMethod::newton;
+  if (summary_.newton)
+    run_newton();
+  else
+    run_picard();
+  compute_inflow();
+}
+
+void Seepage::run_newton() { iterate(true); }
+
+void Seepage::run_picard() { iterate(false); }
+
+double Seepage::picard_step(double omega) {
+  TrilinosWrappers::MPI::Vector previous(owned_, comm_);
+  previous = head_;
+  assemble_system(true, head_, head_);
+  solve();  // the new head into head_
+  // h <- h_old + omega (h_new - h_old), constrained values exactly.
+  TrilinosWrappers::MPI::Vector change(owned_, comm_);
+  change = head_;
+  change -= previous;
+  TrilinosWrappers::MPI::Vector relaxed(previous);
+  relaxed.add(omega, change);
+  constraints_.distribute(relaxed);
+  head_ = relaxed;
+  return change.linfty_norm() / head_range_;
+}
+
+bool Seepage::newton_step(double& change) {
+  constexpr int max_cuts = 8;  // step lengths 1 ... 1/256
+  TrilinosWrappers::MPI::Vector start(owned_, comm_), delta(owned_, comm_), trial(owned_, comm_);
+  start = head_;
+  const double r0 = assemble_newton(true);
+  try {
+    solve_linear(delta, false);
+  } catch (const core::NumericalError&) {
+    return false;  // a Jacobian far from the solution can be near singular
+  }
+  zero_constraints_.distribute(delta);
+  // Backtracking: the first step length that lowers |R| (Armijo, c = 1e-4).
+  double alpha = 1;
+  for (int cut = 0; cut <= max_cuts; ++cut) {
+    trial = start;
+    trial.add(alpha, delta);
+    head_ = trial;
+    if (r0 == 0 || assemble_newton(false) <= (1.0 - 1e-4 * alpha) * r0) {
+      change = alpha * delta.linfty_norm() / head_range_;
+      core::Log::detail("seepage Newton step: |R| " + std::to_string(r0) + ", length " +
+                        std::to_string(alpha) + ", head change / range " +
+                        std::to_string(change));
+      return true;
+    }
+    alpha *= 0.5;
+    ++summary_.line_search_cuts;
+  }
+  head_ = start;
+  return false;
+}
+
+void Seepage::iterate(bool newton) {
+  // Newton's basin for the steep k_rel of a phreatic surface is small: Picard steps bring the
+  // head near the solution (and settle the seepage faces), then Newton converges in a few
+  // steps; a Newton step that fails (no descent, or a singular Jacobian) falls back to Picard.
+  constexpr double newton_switch = 1e-3;  // head change / range below which Newton takes over
   const double tol = settings_.seepage.tolerance;
-  const double omega = settings_.seepage.relaxation;
-  TrilinosWrappers::MPI::Vector previous(owned_, comm_), update(owned_, comm_);
-  bool converged = false;
+  const unsigned max_it = static_cast<unsigned>(settings_.seepage.max_iterations);
+  bool converged = false, near = false;
+  // Picard under-relaxation: halved when a step does not shrink the change (an oscillation
+  // between the wet and dry sides of a steep k_rel), regrown towards fem.seepage.relaxation.
+  double omega = settings_.seepage.relaxation, previous = 1e300;
   unsigned it = 0;
-  for (; it < static_cast<unsigned>(settings_.seepage.max_iterations); ++it) {
+  for (; it < max_it; ++it) {
     make_constraints();
-    assemble_system(true, head_, head_);
-    previous = head_;
-    solve();  // the new head into head_
-    update = head_;
-    // h <- h_old + omega (h_new - h_old), constrained values exactly.
-    TrilinosWrappers::MPI::Vector change(update);
-    change -= previous;
-    const double dh = change.linfty_norm() / head_range_;
-    TrilinosWrappers::MPI::Vector relaxed(previous);
-    relaxed.add(omega, change);
-    constraints_.distribute(relaxed);
-    head_ = relaxed;
+    TrilinosWrappers::MPI::Vector constrained(owned_, comm_);
+    constrained = head_;
+    constraints_.distribute(constrained);  // prescribed heads and wet faces into the iterate
+    head_ = constrained;
+    double dh = 0;
+    const bool took_newton = newton && near && newton_step(dh);
+    if (took_newton)
+      ++summary_.newton_steps;
+    else {
+      dh = picard_step(omega);
+      omega = dh > 0.9 * previous ? std::max(0.05, 0.5 * omega)
+                                  : std::min(settings_.seepage.relaxation, 1.25 * omega);
+      previous = dh;
+    }
     const bool switched = update_seepage_faces(head_);
     summary_.last_change = dh;
+    near = dh < newton_switch && !switched;
     if (dh < tol && !switched) {
       converged = true;
       ++it;
@@ -71,12 +141,11 @@ void Seepage::run() {
   summary_.iterations = it;
   if (!converged) {
     std::ostringstream s;
-    s << "seepage: the Picard iterations did not converge in " << it << " iterations (last head "
-      << "change " << summary_.last_change << " of the head range, target " << tol
-      << "); lower fem.seepage.relaxation or raise fem.seepage.max_iterations";
+    s << "seepage: the iterations did not converge in " << it << " iterations (last head change "
+      << summary_.last_change << " of the head range, target " << tol << "); raise "
+      << "fem.seepage.max_iterations or lower fem.seepage.relaxation";
     throw core::NumericalError(s.str());
   }
-  compute_inflow();
 }
 
 void Seepage::setup_system() {
@@ -136,6 +205,76 @@ void Seepage::make_constraints() {
       constraints_.set_inhomogeneity(dof, node.first);  // psi = 0: h = y
     }
   constraints_.close();
+  zero_constraints_.clear();
+  zero_constraints_.reinit(relevant_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, zero_constraints_);
+  for (const auto& line : constraints_.get_lines())
+    if (!zero_constraints_.is_constrained(line.index)) zero_constraints_.add_line(line.index);
+  zero_constraints_.close();
+}
+
+double Seepage::assemble_newton(bool with_matrix) {
+  FEValues<2> fv(fe_, quadrature_,
+                 update_values | update_gradients | update_quadrature_points | update_JxW_values);
+  const QGauss<1> face_quadrature(2);
+  FEFaceValues<2> ffv(fe_, face_quadrature, update_values | update_JxW_values);
+  const unsigned n_dofs = fe_.n_dofs_per_cell(), n_q = quadrature_.size();
+  FullMatrix<double> cell_matrix(n_dofs, n_dofs);
+  Vector<double> cell_rhs(n_dofs);
+  std::vector<types::global_dof_index> dofs(n_dofs);
+  std::vector<double> h(n_q);
+  std::vector<Tensor<1, 2>> grad_h(n_q);
+  if (with_matrix) system_matrix_ = 0;
+  system_rhs_ = 0;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    fv.reinit(cell);
+    fv.get_function_values(head_, h);
+    fv.get_function_gradients(head_, grad_h);
+    const MaterialProperties& m = material(cell->material_id());
+    cell_matrix = 0;
+    cell_rhs = 0;
+    for (unsigned q = 0; q < n_q; ++q) {
+      const double psi = h[q] - fv.quadrature_point(q)[1];
+      const double kr = m.retention.relative_conductivity(psi);
+      const double dkr = m.retention.relative_conductivity_derivative(psi);
+      // Darcy flux -q = k_rel K grad h and its derivative d(-q)/dh = k_rel' K grad h.
+      Tensor<1, 2> flux, dflux;
+      flux[0] = kr * m.k_h * grad_h[q][0];
+      flux[1] = kr * m.k_v * grad_h[q][1];
+      dflux[0] = dkr * m.k_h * grad_h[q][0];
+      dflux[1] = dkr * m.k_v * grad_h[q][1];
+      const double w = fv.JxW(q);
+      for (unsigned i = 0; i < n_dofs; ++i) {
+        const Tensor<1, 2> gi = fv.shape_grad(i, q);
+        cell_rhs(i) -= (gi * flux) * w;
+        if (!with_matrix) continue;
+        for (unsigned j = 0; j < n_dofs; ++j) {
+          const Tensor<1, 2> gj = fv.shape_grad(j, q);
+          cell_matrix(i, j) += (kr * (m.k_h * gi[0] * gj[0] + m.k_v * gi[1] * gj[1]) +
+                                (gi * dflux) * fv.shape_value(j, q)) * w;
+        }
+      }
+    }
+    for (unsigned f = 0; f < cell->n_faces(); ++f) {
+      if (!cell->face(f)->at_boundary()) continue;
+      const auto b = boundaries_.find(cell->face(f)->boundary_id());
+      if (b == boundaries_.end() || b->second.type != Type::flux) continue;
+      ffv.reinit(cell, f);
+      for (unsigned q = 0; q < face_quadrature.size(); ++q)
+        for (unsigned i = 0; i < n_dofs; ++i)
+          cell_rhs(i) += b->second.value * ffv.shape_value(i, q) * ffv.JxW(q);
+    }
+    cell->get_dof_indices(dofs);
+    if (with_matrix)
+      zero_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_,
+                                                   system_rhs_);
+    else
+      zero_constraints_.distribute_local_to_global(cell_rhs, dofs, system_rhs_);
+  }
+  if (with_matrix) system_matrix_.compress(VectorOperation::add);
+  system_rhs_.compress(VectorOperation::add);
+  return system_rhs_.l2_norm();
 }
 
 void Seepage::assemble_system(bool with_constraints, const TrilinosWrappers::MPI::Vector& kr_head,
@@ -204,6 +343,13 @@ void Seepage::assemble_system(bool with_constraints, const TrilinosWrappers::MPI
 
 void Seepage::solve() {
   TrilinosWrappers::MPI::Vector solution(owned_, comm_);
+  solve_linear(solution, true);
+  constraints_.distribute(solution);
+  head_ = solution;
+}
+
+void Seepage::solve_linear(TrilinosWrappers::MPI::Vector& x, bool symmetric) {
+  x.reinit(owned_, comm_);
   TrilinosWrappers::PreconditionAMG::AdditionalData data;
   data.elliptic = true;
   data.higher_order_elements = false;
@@ -211,20 +357,27 @@ void Seepage::solve() {
   TrilinosWrappers::PreconditionAMG amg;
   amg.initialize(system_matrix_, data);
   const double rhs_norm = std::max(system_rhs_.l2_norm(), 1e-300);
-  SolverControl control(std::max<unsigned>(1000, owned_.size()),
-                        settings_.solver_tolerance * rhs_norm);
-  SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+  // A Newton correction needs no more than 1e-9 of its right-hand side: the nonlinear stop
+  // (fem.seepage.tolerance) decides the accuracy of the head.
+  const double relative = symmetric ? settings_.solver_tolerance
+                                    : std::max(settings_.solver_tolerance, 1e-9);
+  SolverControl control(std::max<unsigned>(1000, owned_.size()), relative * rhs_norm);
   try {
-    cg.solve(system_matrix_, solution, system_rhs_, amg);
+    if (symmetric) {
+      SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+      cg.solve(system_matrix_, x, system_rhs_, amg);
+    } else {
+      SolverGMRES<TrilinosWrappers::MPI::Vector> gmres(
+          control, SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+      gmres.solve(system_matrix_, x, system_rhs_, amg);
+    }
   } catch (const SolverControl::NoConvergence& e) {
     std::ostringstream s;
-    s << "seepage: CG did not converge in " << e.last_step << " iterations (residual "
-      << e.last_residual << ")";
+    s << "seepage: " << (symmetric ? "CG" : "GMRES") << " did not converge in " << e.last_step
+      << " iterations (residual " << e.last_residual << ")";
     throw core::NumericalError(s.str());
   }
   summary_.cg_iterations = control.last_step();
-  constraints_.distribute(solution);
-  head_ = solution;
 }
 
 bool Seepage::update_seepage_faces(const TrilinosWrappers::MPI::Vector& kr_head) {
@@ -296,6 +449,53 @@ void Seepage::compute_inflow() {
   }
   summary_.seepage_face_length = Utilities::MPI::sum(wet_length, comm_);
   summary_.seepage_exit_height = Utilities::MPI::max(exit_height, comm_);
+}
+
+std::vector<double> Seepage::nodal_heads() const {
+  std::vector<double> out;
+  std::set<types::global_dof_index> done;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    for (unsigned v = 0; v < cell->n_vertices(); ++v) {
+      const auto dof = cell->vertex_dof_index(v, 0);
+      if (!owned_.is_element(dof) || !done.insert(dof).second) continue;
+      out.insert(out.end(), {cell->vertex(v)[0], cell->vertex(v)[1], head_[dof]});
+    }
+  }
+  return out;
+}
+
+std::vector<std::array<double, 2>> Seepage::phreatic_line() const {
+  // psi = h - y is linear along an edge of a Q1 cell: one crossing at most.
+  std::vector<double> local;
+  std::set<unsigned> seen;
+  const double tiny = 1e-12 * head_range_;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    for (unsigned l = 0; l < cell->n_lines(); ++l) {
+      const auto line = cell->line(l);
+      if (!seen.insert(line->index()).second) continue;
+      const double psi0 = head_[line->vertex_dof_index(0, 0)] - line->vertex(0)[1];
+      const double psi1 = head_[line->vertex_dof_index(1, 0)] - line->vertex(1)[1];
+      if (!((psi0 > tiny && psi1 < -tiny) || (psi0 < -tiny && psi1 > tiny))) continue;
+      const double t = psi0 / (psi0 - psi1);
+      const Point<2> p = line->vertex(0) + t * (line->vertex(1) - line->vertex(0));
+      local.push_back(p[0]);
+      local.push_back(p[1]);
+    }
+  }
+  const auto all = Utilities::MPI::gather(comm_, local, 0);
+  std::vector<std::array<double, 2>> points;
+  for (const auto& part : all)
+    for (std::size_t i = 0; i + 1 < part.size(); i += 2) points.push_back({part[i], part[i + 1]});
+  std::sort(points.begin(), points.end());
+  // An edge shared with a ghost cell of another rank is found twice.
+  points.erase(std::unique(points.begin(), points.end(),
+                           [](const auto& a, const auto& b) {
+                             return std::abs(a[0] - b[0]) < 1e-12 && std::abs(a[1] - b[1]) < 1e-12;
+                           }),
+               points.end());
+  return points;
 }
 
 std::vector<double> Seepage::pore_pressure(const Quadrature<2>& quadrature) const {

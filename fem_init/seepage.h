@@ -7,7 +7,11 @@
 /// through it and is released when the computed flux would enter (Signorini switching, Neuman
 /// 1973). The phreatic surface psi = 0 follows from the steep drop of k_rel above it, so
 /// unconfined flow needs no moving mesh (saturated-unsaturated approach, PLAXIS' way).
-/// Picard iterations with under-relaxation; each linear solve is CG with AMG.
+/// Newton's method with the exact Jacobian (the k_rel'(psi) term makes it unsymmetric: GMRES
+/// with AMG) and a backtracking line search on the residual norm, once under-relaxed Picard
+/// iterations (CG with AMG) have brought the head near the solution; or Picard alone. Both start from a fully saturated body, so
+/// the first iterate is the saturated (Laplace) solution, and a scene without an unsaturated
+/// zone converges at the next check.
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/tria.h>
@@ -17,6 +21,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,7 +32,10 @@ namespace geohazard::fem_init {
 
 /// Results of the seepage solve, summed over all MPI ranks.
 struct SeepageSummary {
-  unsigned iterations = 0;
+  bool newton = true;       ///< Newton's method, else Picard
+  unsigned iterations = 0;  ///< nonlinear iterations
+  unsigned newton_steps = 0;      ///< iterations that took a Newton step (the rest: Picard)
+  unsigned line_search_cuts = 0;  ///< halvings of Newton steps, all iterations
   double last_change = 0;  ///< max |dh| of the last iteration / head range [-]
   /// Net inflow through each named boundary [m^2/s per m of section]: head and seepage
   /// boundaries from the nodal reactions (conservative), flux boundaries from their data.
@@ -35,7 +43,7 @@ struct SeepageSummary {
   double seepage_face_length = 0;  ///< wetted length of the seepage faces [m]
   double seepage_exit_height = 0;  ///< highest wetted point of the seepage faces [m]
   std::size_t n_dofs = 0;
-  unsigned cg_iterations = 0;  ///< of the last linear solve
+  unsigned cg_iterations = 0;  ///< Krylov iterations of the last linear solve
 };
 
 class Seepage {
@@ -56,16 +64,36 @@ class Seepage {
   /// Saturation S [-] and pressure head psi [m] averaged over each active cell.
   void cell_fields(std::vector<double>& saturation, std::vector<double>& pressure_head) const;
   const SeepageSummary& summary() const { return summary_; }
+  /// x, y [m] and h [m] of each locally owned node.
+  std::vector<double> nodal_heads() const;
+  /// The phreatic surface: the points where psi = 0 crosses a mesh edge, from all ranks,
+  /// sorted by x (on rank 0; empty on the others).
+  std::vector<std::array<double, 2>> phreatic_line() const;
 
  private:
   void setup_system();
+  void run_newton();
+  void run_picard();
+  /// The nonlinear loop: Picard steps, and Newton steps near the solution if newton.
+  void iterate(bool newton);
+  /// One Picard step from head_, under-relaxed by omega; returns max |dh| / head range.
+  double picard_step(double omega);
+  /// One Newton step with line search from head_; false (head_ unchanged) if it fails.
+  bool newton_step(double& change);
+  /// constraints_: prescribed heads, wet seepage-face nodes (h = y) and hanging nodes;
+  /// zero_constraints_: the same lines, homogeneous (for Newton updates).
   void make_constraints();
+  /// Newton system at head_: Jacobian into system_matrix_ (if with_matrix) and -R into
+  /// system_rhs_, both condensed with zero_constraints_; returns |R| over the free dofs.
+  double assemble_newton(bool with_matrix);
   /// The Picard matrix with k_rel(kr_head); with_constraints false: the nodal reactions
   /// A h - b of reaction_head without constraints into residual_.
   void assemble_system(bool with_constraints,
                        const dealii::TrilinosWrappers::MPI::Vector& kr_head,
                        const dealii::TrilinosWrappers::MPI::Vector& reaction_head);
   void solve();
+  /// Solves system_matrix_ x = system_rhs_ (CG if symmetric, else GMRES; AMG); x is owned.
+  void solve_linear(dealii::TrilinosWrappers::MPI::Vector& x, bool symmetric);
   /// Dries wet seepage-face nodes with inflow, wets dry ones with positive pressure; true if any
   /// node switched.
   bool update_seepage_faces(const dealii::TrilinosWrappers::MPI::Vector& kr_head);
@@ -82,7 +110,7 @@ class Seepage {
   dealii::DoFHandler<2> dof_handler_;
   dealii::QGauss<2> quadrature_;
   dealii::IndexSet owned_, relevant_;
-  dealii::AffineConstraints<double> constraints_;
+  dealii::AffineConstraints<double> constraints_, zero_constraints_;
   dealii::TrilinosWrappers::SparseMatrix system_matrix_;
   dealii::TrilinosWrappers::MPI::Vector system_rhs_, head_, residual_;
   /// Seepage-face dofs (locally relevant) with their elevation y [m] and wet flag.

@@ -23,7 +23,8 @@ void declare_parameters(core::ParameterSchema& s) {
              "properties of each physical surface: 'name: rho = .., E = .., nu = .., K0 = .., "
              "k_h = .., k_v = .., g_a = .., g_n = .., g_l = .., k_rel_min = ..; name: ...' with "
              "rho [kg/m^3] bulk density, E [Pa], nu [-], K0 [-] (default nu/(1-nu)), k_h, k_v "
-             "[m/s], van Genuchten g_a [1/m] (default 1), g_n [-] (2), g_l [-] (0.5), k_rel_min "
+             "[m/s]; unsaturated: hydraulic = van_genuchten|gardner (van_genuchten), g_a [1/m] "
+             "(default 1; Gardner's alpha for gardner), g_n [-] (2), g_l [-] (0.5), k_rel_min "
              "[-] (1e-4); plasticity: model = elastic|mohr_coulomb|drucker_prager (elastic), c "
              "[Pa] effective cohesion, phi [deg] friction angle, psi [deg] dilation angle (0), "
              "sigma_t [Pa] tension cut-off (none)");
@@ -39,9 +40,12 @@ void declare_parameters(core::ParameterSchema& s) {
              "hydraulic condition of each physical curve: 'name: head H; name: flux q; name: "
              "seepage; ...' with total head H [m], inflow q [m/s] (rainfall > 0), seepage face "
              "(outflow at zero pressure where the water reaches it); unnamed curves: no flow");
+  s.add_selection("fem.seepage", "method", "newton", "newton|picard",
+                  "iteration of the steady Richards equation: Newton with line search, or "
+                  "under-relaxed Picard");
   s.add_real("fem.seepage", "tolerance", 1e-8, 1e-14, 1e-2, "-",
-             "stop of the Picard iterations: max head change / head range");
-  s.add_integer("fem.seepage", "max_iterations", 200, 1, 100000, "Picard iterations at most");
+             "stop of the iterations: max head change / head range");
+  s.add_integer("fem.seepage", "max_iterations", 200, 1, 100000, "Newton or Picard iterations at most");
   s.add_real("fem.seepage", "relaxation", 0.7, 0.05, 1.0, "-",
              "under-relaxation of the head update of a Picard iteration");
   s.add_real("fem.pore_pressure", "water_table", 0, -1e6, 1e6, "m",
@@ -52,9 +56,9 @@ void declare_parameters(core::ParameterSchema& s) {
                 "Newton iterations do not converge)");
   s.add_real("fem.plasticity", "tolerance", 1e-6, 1e-14, 1e-2, "-",
              "Newton stop: norm of the residual / norm of the external load");
-  s.add_integer("fem.plasticity", "max_iterations", 25, 1, 1000,
+  s.add_integer("fem.plasticity", "max_iterations", 60, 1, 1000,
                 "Newton iterations of one increment before it is halved");
-  s.add_integer("fem.plasticity", "max_step_cuts", 6, 0, 30,
+  s.add_integer("fem.plasticity", "max_step_cuts", 8, 0, 30,
                 "halvings of the load increment; the loading has failed when an increment "
                 "this small does not converge");
   s.add_selection("fem.plasticity", "dp_match", "plane_strain", "plane_strain|outer|inner",
@@ -124,6 +128,17 @@ MaterialProperties read_material(const std::string& file, const std::string& key
                                             "' is not 'property = value'");
     const std::string p = trim(assignment.substr(0, eq));
     const std::string what = "material '" + name + "', " + p;
+    if (p == "hydraulic") {
+      const std::string law = trim(assignment.substr(eq + 1));
+      if (law == "van_genuchten")
+        m.retention.law = materials::RetentionLaw::van_genuchten;
+      else if (law == "gardner")
+        m.retention.law = materials::RetentionLaw::gardner;
+      else
+        throw core::InputError(file, key, what + ": unknown hydraulic model '" + law +
+                                              "' (van_genuchten, gardner)");
+      continue;
+    }
     if (p == "model") {
       const std::string law = trim(assignment.substr(eq + 1));
       if (law == "elastic")
@@ -181,7 +196,7 @@ MaterialProperties read_material(const std::string& file, const std::string& key
       m.strength.tension_cutoff = v;
     } else
       throw core::InputError(file, key, "material '" + name + "': unknown property '" + p +
-                                            "' (rho, E, nu, K0, k_h, k_v, g_a, g_n, g_l, k_rel_min, model, c, "
+                                            "' (rho, E, nu, K0, k_h, k_v, hydraulic, g_a, g_n, g_l, k_rel_min, model, c, "
                                             "phi, psi, sigma_t)");
   }
   if (m.plastic() && !(m.strength.c0 > 0 || m.strength.phi0 > 0))
@@ -275,6 +290,8 @@ FemSettings read_settings(const core::Parameters& prm) {
   s.seepage.tolerance = prm.real("fem.seepage.tolerance");
   s.seepage.max_iterations = static_cast<int>(prm.integer("fem.seepage.max_iterations"));
   s.seepage.relaxation = prm.real("fem.seepage.relaxation");
+  s.seepage.method = prm.text("fem.seepage.method") == "picard" ? SeepageMethod::picard
+                                                                : SeepageMethod::newton;
   s.plasticity.load_steps = static_cast<int>(prm.integer("fem.plasticity.load_steps"));
   s.plasticity.tolerance = prm.real("fem.plasticity.tolerance");
   s.plasticity.max_iterations = static_cast<int>(prm.integer("fem.plasticity.max_iterations"));

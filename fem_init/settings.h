@@ -12,7 +12,7 @@
 
 #include "core/parameters.h"
 #include "materials/drucker_prager.h"
-#include "materials/van_genuchten.h"
+#include "materials/retention.h"
 
 namespace geohazard::fem_init {
 
@@ -34,8 +34,9 @@ struct MaterialProperties {
   double K0 = -1.0;
   double k_h = 1e-5;  ///< horizontal hydraulic conductivity [m/s]
   double k_v = 1e-5;  ///< vertical hydraulic conductivity [m/s]
-  /// Retention and relative conductivity (PLAXIS g_a [1/m], g_n, g_l) of the seepage model.
-  materials::VanGenuchten retention;
+  /// Retention and relative conductivity of the seepage model: van Genuchten (PLAXIS g_a [1/m],
+  /// g_n, g_l) or Gardner (g_a).
+  materials::Retention retention;
   ConstitutiveModel model = ConstitutiveModel::elastic;
   /// Peak strength c'_0 [Pa], phi'_0 and psi [rad], tension cut-off [Pa] of a plastic model.
   materials::Strength strength;
@@ -66,19 +67,26 @@ struct HydraulicBoundary {
   double value = 0;  ///< total head [m] for head, inflow [m/s] (rainfall > 0) for flux
 };
 
+/// Iteration of the nonlinear steady Richards equation.
+enum class SeepageMethod {
+  newton,  ///< Newton's method with the exact Jacobian and a backtracking line search
+  picard   ///< Picard (fixed-point) iterations with under-relaxation
+};
+
 struct SeepageSettings {
   std::map<std::string, HydraulicBoundary> boundaries;  ///< boundary name -> condition
-  double tolerance = 1e-8;         ///< Picard stop: max |dh| / head range [-]
-  int max_iterations = 200;        ///< Picard iterations
-  double relaxation = 0.7;         ///< under-relaxation of the head update [-]
+  SeepageMethod method = SeepageMethod::newton;
+  double tolerance = 1e-8;         ///< stop: max |dh| / head range [-]
+  int max_iterations = 200;        ///< Newton or Picard iterations
+  double relaxation = 0.7;         ///< under-relaxation of the Picard head update [-]
 };
 
 /// Load stepping and Newton iterations of elasto-plastic gravity loading.
 struct PlasticitySettings {
   int load_steps = 10;        ///< equal increments of gravity (halved on non-convergence)
   double tolerance = 1e-6;    ///< Newton stop: |residual| / |external load| [-]
-  int max_iterations = 25;    ///< Newton iterations per increment before it is halved
-  int max_step_cuts = 6;      ///< halvings: the loading fails when the smallest increment does
+  int max_iterations = 60;    ///< Newton iterations per increment before it is halved
+  int max_step_cuts = 8;      ///< halvings: the loading fails when the smallest increment does
   materials::DruckerPragerMatch dp_match = materials::DruckerPragerMatch::plane_strain;
 };
 

@@ -8,7 +8,7 @@ add_library(geohazard_materials
   pm4sand_integration.cc
   pm4sand_parameters.cc
   strength.cc
-  van_genuchten.cc
+  retention.cc
 )
 geohazard_target_options(geohazard_materials)
 target_link_libraries(geohazard_materials PUBLIC Eigen3::Eigen)

@@ -33,6 +33,7 @@ add_library(geohazard_pipelines
   element_test.cc
   verify/geostatic.cc
   verify/slope_stability.cc
+  verify/seepage_cases.cc
   ${GEOHAZARD_REVISION_SOURCE}
 )
 add_dependencies(geohazard_pipelines geohazard_git_revision)

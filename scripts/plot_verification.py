@@ -46,7 +46,8 @@ HYDROSTATIC_TARGET = 0.01
 SETUP_NAMES = {0: "Martin & Moyce (1952)", 1: "Koshizuka & Oka (1996)"}
 KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.csv",
                 "dam-break-residual.csv",
-                "hydrostatic.csv", "fem-slope.csv", "bui-collapse-profile.csv"}
+                "hydrostatic.csv", "fem-slope.csv", "bui-collapse-profile.csv",
+                "fem-charny.csv", "fem-kozeny.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
@@ -345,6 +346,47 @@ def plot_fem_slope(directory):
     save(fig, directory, "fem-slope.png")
 
 
+def plot_seepage_series(directory, table, title, series, target, png):
+    """Error against wall time of the seepage cases (pipelines/verify/seepage_cases.cc); series:
+    (label, row mask or None, error column, size column)."""
+    t = read(directory, table)
+    if t is None:
+        return
+    fig, ax = error_axes(title, "relative error")
+    xs, ys = [], []
+    for label, mask, k_err, k_size in series:
+        rows = np.ones(len(t), dtype=bool) if mask is None else mask(t)
+        wall, err = t.col(t.find("wall [s]"))[rows], t.col(k_err)[rows]
+        ok = usable(wall, err)
+        if not ok.any():
+            continue
+        line, = ax.plot(wall[ok], err[ok], "o-", label=label)
+        for w, e, h in zip(wall[ok], err[ok], t.col(k_size)[rows][ok]):
+            ax.annotate("%.3g m" % h, (w, e), textcoords="offset points", xytext=(6, 5),
+                        fontsize=8, color=line.get_color())
+        xs.extend(wall[ok])
+        ys.extend(err[ok])
+    ax.axhline(target, color="k", ls="--", lw=1, label="target %g %%" % (100 * target))
+    if xs:
+        pad_limits(ax, xs, ys, target=target)
+    ax.legend(fontsize=8)
+    save(fig, directory, png)
+
+
+def plot_fem_seepage(directory):
+    # fem-charny.csv: L, level, cell size, cells, dofs, wall, q, q Charny, error, ...
+    plot_seepage_series(
+        directory, "fem-charny.csv", "Rectangular dam: discharge against Charny",
+        [("L = 50 m (L/h1 = 5)", lambda t: t.col(0) == 50, 8, 2),
+         ("L = 10 m (L/h1 = 1, seepage face)", lambda t: t.col(0) == 10, 8, 2)],
+        0.01, "fem-charny.png")
+    # fem-kozeny.csv: level, cell size, cells, dofs, wall, q, q Kozeny, q error, line error, ...
+    plot_seepage_series(
+        directory, "fem-kozeny.csv", "Dam with toe drain against Kozeny",
+        [("discharge |q/q_K - 1|", None, 7, 1), ("phreatic line max|dy|/H", None, 8, 1)],
+        0.02, "fem-kozeny.png")
+
+
 def plot_bui_profile(directory):
     t = read(directory, "bui-collapse-profile.csv")
     if t is None:
@@ -430,6 +472,7 @@ def main(argv):
     plot_dam_break_residual(directory)
     plot_hydrostatic(directory)
     plot_fem_slope(directory)
+    plot_fem_seepage(directory)
     plot_bui_profile(directory)
     plot_vertical_cut(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):

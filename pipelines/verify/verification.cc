@@ -20,6 +20,9 @@ int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
 int verify_fem_slope(const VerifyOptions& options);
 int verify_vertical_cut(const VerifyOptions& options);
+int verify_fem_charny(const VerifyOptions& options);
+int verify_fem_kozeny(const VerifyOptions& options);
+int verify_fem_gardner(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -32,6 +35,12 @@ const std::vector<VerificationCase>& verification_cases() {
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
       {"fem-slope", "FEM: factor of safety of Griffiths & Lane's (1999) 2:1 slope by strength "
        "reduction (1.4)", verify_fem_slope},
+      {"fem-charny", "FEM: unconfined seepage through rectangular dams, discharge against "
+       "Charny's exact value, seepage face", verify_fem_charny},
+      {"fem-kozeny", "FEM: dam with a horizontal toe drain, discharge and phreatic line against "
+       "Kozeny's solution", verify_fem_kozeny},
+      {"fem-gardner", "FEM: steady infiltration through an unsaturated Gardner column against "
+       "its closed form", verify_fem_gardner},
       {"bui-collapse", "Bui et al. (2008) collapse of a non-cohesive column: toe, wall height, "
        "failure line", verify_bui_collapse},
       {"vertical-cut", "undrained clay (phi = 0): a vertical cut stands at 0.8 H_c and fails at "

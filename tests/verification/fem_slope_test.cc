@@ -20,7 +20,7 @@ TEST(FemSlope, GriffithsLaneExampleOneFactorOfSafety) {
   const SlopeLevel l = run_fem_slope_level(options, 0);
   ASSERT_TRUE(l.bracketed);
   // The tolerance for the finest mesh, 1.4 +- 0.03, holds here already (measured
-  // 1.402); the bisection's own bracket is 0.01 wide.
+  // 1.410); the bisection's own bracket is 0.01 wide.
   EXPECT_NEAR(l.fos, 1.4, 0.03);
   EXPECT_LE(l.failed_factor - l.stable_factor, 0.01 + 1e-12);
 }

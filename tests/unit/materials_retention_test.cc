@@ -1,0 +1,61 @@
+// Retention laws of the seepage stage (materials/retention.h): the closed forms at chosen
+// points, and the analytic d k_rel / d psi that the Newton Jacobian uses against central
+// differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "materials/retention.h"
+
+using geohazard::materials::Retention;
+using geohazard::materials::RetentionLaw;
+
+TEST(Retention, VanGenuchtenClosedForm) {
+  Retention r;
+  r.g_a = 2.0;
+  r.g_n = 3.0;
+  r.g_l = 0.5;
+  r.s_res = 0.1;
+  r.k_rel_min = 1e-12;
+  // psi = -1 m: (g_a |psi|)^g_n = 8, S_e = 9^(-2/3).
+  const double se = std::pow(9.0, -2.0 / 3.0);
+  EXPECT_NEAR(r.effective_saturation(-1.0), se, 1e-14);
+  EXPECT_NEAR(r.saturation(-1.0), 0.1 + 0.9 * se, 1e-14);
+  const double m = 2.0 / 3.0;
+  const double f = 1.0 - std::pow(1.0 - std::pow(se, 1.0 / m), m);
+  EXPECT_NEAR(r.relative_conductivity(-1.0), std::sqrt(se) * f * f, 1e-14);
+  EXPECT_EQ(r.relative_conductivity(0.5), 1.0);
+  EXPECT_EQ(r.saturation(0.5), 1.0);
+}
+
+TEST(Retention, GardnerClosedForm) {
+  Retention r;
+  r.law = RetentionLaw::gardner;
+  r.g_a = 0.5;
+  r.k_rel_min = 1e-4;
+  EXPECT_NEAR(r.relative_conductivity(-2.0), std::exp(-1.0), 1e-15);
+  EXPECT_NEAR(r.effective_saturation(-2.0), std::exp(-1.0), 1e-15);
+  EXPECT_EQ(r.relative_conductivity(-100.0), 1e-4);  // held at k_rel_min
+  EXPECT_EQ(r.relative_conductivity_derivative(-100.0), 0.0);
+}
+
+TEST(Retention, ConductivityDerivativeMatchesCentralDifferences) {
+  for (const RetentionLaw law : {RetentionLaw::van_genuchten, RetentionLaw::gardner}) {
+    for (const double g_n : {1.5, 2.0, 3.5}) {
+      Retention r;
+      r.law = law;
+      r.g_a = 1.7;
+      r.g_n = g_n;
+      r.k_rel_min = 1e-10;
+      for (const double psi : {-0.01, -0.1, -0.5, -1.0, -3.0}) {
+        const double d = 1e-5 * std::abs(psi);
+        const double fd =
+            (r.relative_conductivity(psi + d) - r.relative_conductivity(psi - d)) / (2 * d);
+        // Central differences: truncation (d/psi)^2 = 1e-10 and round-off 1e-16/1e-5 of k_rel
+        // relative, far below the 1e-6 asserted.
+        EXPECT_NEAR(r.relative_conductivity_derivative(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
+            << "law " << static_cast<int>(law) << " g_n " << g_n << " psi " << psi;
+      }
+    }
+  }
+}
