@@ -27,8 +27,12 @@ void write_dataset(hid_t file, const std::string& name, const std::vector<T>& da
                    const std::string& path) {
   const hsize_t dims[1] = {data.size()};
   const hid_t space = H5Screate_simple(1, dims, nullptr);
-  const hid_t set = H5Dcreate2(file, name.c_str(), native_type<T>(), space, H5P_DEFAULT,
+  // Names with '/' ("cells/vertices") create their groups.
+  const hid_t links = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(links, 1);
+  const hid_t set = H5Dcreate2(file, name.c_str(), native_type<T>(), space, links,
                                H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(links);
   herr_t status = -1;
   if (set >= 0)
     status = H5Dwrite(set, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
@@ -130,6 +134,10 @@ Hdf5Reader::~Hdf5Reader() {
 }
 
 bool Hdf5Reader::has(const std::string& name) const {
+  // H5Lexists needs every group on the way to exist.
+  for (std::size_t slash = name.find('/'); slash != std::string::npos;
+       slash = name.find('/', slash + 1))
+    if (H5Lexists(file_, name.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
   return H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0;
 }
 std::vector<double> Hdf5Reader::read_real(const std::string& name) const {

@@ -6,6 +6,7 @@ add_library(geohazard_fem_init
   strength_reduction.cc
   seepage.cc
   fem_output.cc
+  fem_state.cc
   fem_stage.cc
 )
 geohazard_target_options(geohazard_fem_init)

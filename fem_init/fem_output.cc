@@ -1,12 +1,18 @@
 #include "fem_init/fem_output.h"
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numeric>
 
 #include "core/files.h"
+#include "core/hdf5_file.h"
 
 namespace geohazard::fem_init {
 
@@ -106,6 +112,106 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
     pvd.close();
     core::commit_file(core::temporary_name(directory + "/fem.pvd"), directory + "/fem.pvd");
   }
+}
+
+void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
+                 const std::map<unsigned, std::string>& material_names,
+                 const FemSettings& settings) {
+  const auto& dof = geostatic.dof_handler();
+  const auto& tria = dof.get_triangulation();
+  const Quadrature<2>& quadrature = geostatic.quadrature();
+  const unsigned n_q = quadrature.size();
+  const auto& sigma = geostatic.effective_stress();
+  const auto& p = geostatic.pore_pressure();
+  const auto& eps_p = geostatic.plastic_strain();
+  const bool plastic = !eps_p.empty();
+  const std::vector<double> saturation =
+      seepage ? seepage->saturation(quadrature) : std::vector<double>{};
+  const MappingQ1<2> mapping;  // FEValues keeps pointers to the mapping and element
+  const FE_Q<2> linear(1);
+  FEValues<2> fv(mapping, linear, quadrature, update_quadrature_points | update_JxW_values);
+  constexpr unsigned ccw[4] = {0, 1, 3, 2};  // deal.II's lexicographic corners, anticlockwise
+  // One block per locally owned cell: its CellId (4 numbers), material, corners, corner
+  // displacement and head, then per point x, y, w, sigma' (4), p, S, eps_p.
+  const std::size_t per_point = 10, block = 4 + 1 + 8 + 8 + 4 + n_q * per_point;
+  std::vector<double> local;
+  for (const auto& cell : dof.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    const auto id = cell->id().to_binary<2>();
+    local.insert(local.end(), id.begin(), id.end());
+    local.push_back(cell->material_id());
+    for (const unsigned v : ccw) local.insert(local.end(), {cell->vertex(v)[0], cell->vertex(v)[1]});
+    for (const unsigned v : ccw)
+      for (unsigned c = 0; c < 2; ++c)
+        local.push_back(geostatic.displacement()[cell->vertex_dof_index(v, c)]);
+    if (seepage) {
+      const typename DoFHandler<2>::active_cell_iterator sc(&tria, cell->level(), cell->index(),
+                                                             &seepage->dof_handler());
+      for (const unsigned v : ccw) local.push_back(seepage->head()[sc->vertex_dof_index(v, 0)]);
+    } else {
+      local.insert(local.end(), 4, 0.0);
+    }
+    fv.reinit(typename Triangulation<2>::active_cell_iterator(cell));
+    const std::size_t base = cell->active_cell_index() * n_q;
+    for (unsigned q = 0; q < n_q; ++q) {
+      local.insert(local.end(), {fv.quadrature_point(q)[0], fv.quadrature_point(q)[1], fv.JxW(q)});
+      for (int k = 0; k < 4; ++k) local.push_back(sigma[base + q][k]);
+      local.push_back(p[base + q]);
+      local.push_back(seepage ? saturation[base + q] : 1.0);
+      local.push_back(plastic ? eps_p[base + q] : 0.0);
+    }
+  }
+  const auto comm = tria.get_communicator();
+  const auto parts = Utilities::MPI::gather(comm, local, 0);
+  if (Utilities::MPI::this_mpi_process(comm) != 0) return;
+  std::vector<double> all;
+  for (const auto& part : parts) all.insert(all.end(), part.begin(), part.end());
+  const std::size_t n = all.size() / block;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::lexicographical_compare(&all[a * block], &all[a * block] + 4, &all[b * block],
+                                        &all[b * block] + 4);
+  });
+  std::vector<std::int32_t> material;
+  std::vector<double> vertices, displacement, head, xy, weight, stress, pressure, sat, strain;
+  for (const std::size_t c : order) {
+    const double* b = &all[c * block];
+    material.push_back(static_cast<std::int32_t>(b[4]));
+    vertices.insert(vertices.end(), b + 5, b + 13);
+    displacement.insert(displacement.end(), b + 13, b + 21);
+    head.insert(head.end(), b + 21, b + 25);
+    for (unsigned q = 0; q < n_q; ++q) {
+      const double* x = b + 25 + q * per_point;
+      xy.insert(xy.end(), {x[0], x[1]});
+      weight.push_back(x[2]);
+      stress.insert(stress.end(), x + 3, x + 7);
+      pressure.push_back(x[7]);
+      sat.push_back(x[8]);
+      strain.push_back(x[9]);
+    }
+  }
+  core::Hdf5Writer out(directory + "/fem_state.h5");
+  out.attribute("format", std::string("geohazard-fem-state-1"));
+  out.attribute("cells", static_cast<std::int64_t>(n));
+  out.attribute("points per cell", static_cast<std::int64_t>(n_q));
+  out.attribute("gravity", settings.gravity);
+  out.attribute("water density", settings.water_density);
+  std::string names;
+  for (const auto& [id, name] : material_names)
+    names += (names.empty() ? "" : ";") + std::to_string(id) + ":" + name;
+  out.attribute("material names", names);
+  out.write("cells/material_id", material);
+  out.write("cells/vertices", vertices);
+  out.write("cells/displacement", displacement);
+  if (seepage) out.write("cells/head", head);
+  out.write("quadrature/xy", xy);
+  out.write("quadrature/weight", weight);
+  out.write("quadrature/stress_eff", stress);
+  out.write("quadrature/pore_pressure", pressure);
+  if (seepage) out.write("quadrature/saturation", sat);
+  if (plastic) out.write("quadrature/plastic_strain", strain);
+  out.close();
 }
 
 }  // namespace geohazard::fem_init

@@ -2,6 +2,7 @@
 /// ParaView output of the FEM stage through deal.II's DataOut: one .vtu per rank, a .pvtu and
 /// fem.pvd, with field names that carry their units.
 
+#include <map>
 #include <string>
 
 #include "fem_init/geostatic.h"
@@ -17,5 +18,12 @@ namespace geohazard::fem_init {
 /// mechanism (fos_displacement [m], fos_plastic_strain [-] of the stable trial nearest failure).
 void write_fields(const std::string& directory, const Geostatic& geostatic,
                   const Seepage* seepage);
+
+/// Writes the state the coupling stage reads, directory/fem_state.h5 (format in
+/// fem_init/fem_state.h), gathered on rank 0 with the cells in an order that does not depend on
+/// the partition. material_names: physical surface name of each material id.
+void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
+                 const std::map<unsigned, std::string>& material_names,
+                 const FemSettings& settings);
 
 }  // namespace geohazard::fem_init

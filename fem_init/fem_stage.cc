@@ -191,6 +191,9 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   if (mpi_rank() == 0) std::filesystem::create_directories(dir);
   mpi_barrier();
   write_fields(dir, *m.geostatic, m.seepage.get());
+  std::map<unsigned, std::string> material_names;
+  for (const auto& [id, mat] : m.materials) material_names[id] = mat.name;
+  write_state(dir, *m.geostatic, m.seepage.get(), material_names, m.settings);
   if (m.settings.factor_of_safety.enabled && mpi_rank() == 0) {
     std::ostringstream csv;
     csv << "factor,stable,load_fraction,increments,newton_iterations,step_cuts,"
@@ -273,6 +276,7 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   r["integral stress_eff_xy [Pa m^2]"] = s.stress_integral[3];
   r["integral pore_pressure [Pa m^2]"] = s.pore_pressure_integral;
   r["paraview"] = "fem/fem.pvd";
+  r["state"] = "fem/fem_state.h5";
   return r;
 }
 

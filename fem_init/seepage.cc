@@ -498,43 +498,47 @@ std::vector<std::array<double, 2>> Seepage::phreatic_line() const {
   return points;
 }
 
-std::vector<double> Seepage::pore_pressure(const Quadrature<2>& quadrature) const {
+template <typename F>
+std::vector<double> Seepage::at_points(const Quadrature<2>& quadrature, F f) const {
   const unsigned n_q = quadrature.size();
-  std::vector<double> p(tria_.n_active_cells() * n_q, 0.0);
+  std::vector<double> out(tria_.n_active_cells() * n_q, 0.0);
   FEValues<2> fv(fe_, quadrature, update_values | update_quadrature_points);
   std::vector<double> h(n_q);
-  const double gw = settings_.water_density * settings_.gravity;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
     fv.reinit(cell);
     fv.get_function_values(head_, h);
     const auto& retention = material(cell->material_id()).retention;
-    for (unsigned q = 0; q < n_q; ++q) {
-      const double psi = h[q] - fv.quadrature_point(q)[1];
-      // Bishop: chi = S in the unsaturated zone (suction negative).
-      p[cell->active_cell_index() * n_q + q] = retention.saturation(psi) * gw * psi;
-    }
+    for (unsigned q = 0; q < n_q; ++q)
+      out[cell->active_cell_index() * n_q + q] = f(retention, h[q] - fv.quadrature_point(q)[1]);
   }
-  return p;
+  return out;
+}
+
+std::vector<double> Seepage::pore_pressure(const Quadrature<2>& quadrature) const {
+  const double gw = settings_.water_density * settings_.gravity;
+  // Bishop: chi = S in the unsaturated zone (suction negative).
+  return at_points(quadrature, [gw](const materials::Retention& r, double psi) {
+    return r.saturation(psi) * gw * psi;
+  });
+}
+
+std::vector<double> Seepage::saturation(const Quadrature<2>& quadrature) const {
+  return at_points(quadrature,
+                   [](const materials::Retention& r, double psi) { return r.saturation(psi); });
 }
 
 void Seepage::cell_fields(std::vector<double>& saturation, std::vector<double>& psi) const {
+  const unsigned n_q = quadrature_.size();
+  const auto s = this->saturation(quadrature_);
+  const auto p = at_points(quadrature_, [](const materials::Retention&, double x) { return x; });
   saturation.assign(tria_.n_active_cells(), 0.0);
   psi.assign(tria_.n_active_cells(), 0.0);
-  FEValues<2> fv(fe_, quadrature_, update_values | update_quadrature_points);
-  const unsigned n_q = quadrature_.size();
-  std::vector<double> h(n_q);
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned()) continue;
-    fv.reinit(cell);
-    fv.get_function_values(head_, h);
-    const auto& retention = material(cell->material_id()).retention;
+  for (std::size_t c = 0; c < saturation.size(); ++c)
     for (unsigned q = 0; q < n_q; ++q) {
-      const double ps = h[q] - fv.quadrature_point(q)[1];
-      saturation[cell->active_cell_index()] += retention.saturation(ps) / n_q;
-      psi[cell->active_cell_index()] += ps / n_q;
+      saturation[c] += s[c * n_q + q] / n_q;
+      psi[c] += p[c * n_q + q] / n_q;
     }
-  }
 }
 
 }  // namespace geohazard::fem_init

@@ -61,6 +61,8 @@ class Seepage {
   /// Pore pressure for Bishop's effective stress, chi p = S(psi) rho_w g psi [Pa] (suction
   /// negative), at the points of quadrature in each active cell (index cell * n_q + q).
   std::vector<double> pore_pressure(const dealii::Quadrature<2>& quadrature) const;
+  /// Degree of saturation S [-] at the same points.
+  std::vector<double> saturation(const dealii::Quadrature<2>& quadrature) const;
   /// Saturation S [-] and pressure head psi [m] averaged over each active cell.
   void cell_fields(std::vector<double>& saturation, std::vector<double>& pressure_head) const;
   const SeepageSummary& summary() const { return summary_; }
@@ -98,6 +100,10 @@ class Seepage {
   /// node switched.
   bool update_seepage_faces(const dealii::TrilinosWrappers::MPI::Vector& kr_head);
   void compute_inflow();
+  /// f(retention, psi) at the points of quadrature in each locally owned cell (index cell *
+  /// n_q + q), 0 elsewhere.
+  template <typename F>
+  std::vector<double> at_points(const dealii::Quadrature<2>& quadrature, F f) const;
   const MaterialProperties& material(unsigned id) const;
 
   const dealii::parallel::distributed::Triangulation<2>& tria_;

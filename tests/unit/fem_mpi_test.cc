@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fem_init/fem_state.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -69,6 +71,18 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem_0000.0.vtu"));
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem_0000.1.vtu"));
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem.pvd"));
+  // The hand-off file lists the cells in the same order whatever the partition, with the same
+  // values to the solver tolerance.
+  const auto s1 = geohazard::fem_init::read_fem_state((root / "np1" / "fem" / "fem_state.h5").string());
+  const auto s2 = geohazard::fem_init::read_fem_state((root / "np2" / "fem" / "fem_state.h5").string());
+  ASSERT_EQ(s1.n_cells, s2.n_cells);
+  EXPECT_EQ(s1.vertices, s2.vertices);
+  EXPECT_EQ(s1.xy, s2.xy);
+  ASSERT_EQ(s1.stress_eff.size(), s2.stress_eff.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < s1.stress_eff.size(); ++i)
+    worst = std::max(worst, std::abs(s1.stress_eff[i] - s2.stress_eff[i]));
+  EXPECT_LE(worst, 1e-8 * scale_stress / one["area [m^2]"].get<double>());
   std::error_code ec;
   fs::remove_all(root, ec);
 }
