@@ -125,6 +125,8 @@ void Seepage::iterate(bool newton) {
       ++summary_.newton_steps;
     else {
       dh = picard_step(omega);
+      core::Log::detail("seepage Picard step " + std::to_string(it + 1) + ": relaxation " +
+                        std::to_string(omega) + ", head change / range " + std::to_string(dh));
       omega = dh > 0.9 * previous ? std::max(0.05, 0.5 * omega)
                                   : std::min(settings_.seepage.relaxation, 1.25 * omega);
       previous = dh;
