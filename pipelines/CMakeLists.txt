@@ -40,7 +40,8 @@ geohazard_target_options(geohazard_pipelines)
 target_compile_definitions(geohazard_pipelines PRIVATE
   GEOHAZARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOHAZARD_PYTHON="${GEOHAZARD_PYTHON}")
-target_link_libraries(geohazard_pipelines PUBLIC geohazard_sph geohazard_fem_init geohazard_materials
+target_link_libraries(geohazard_pipelines PUBLIC geohazard_sph geohazard_fem_init geohazard_meshes
+                                             geohazard_materials
                                              geohazard_core)
 
 add_executable(geohazard main.cc)

@@ -1,4 +1,4 @@
-// The geohazard command line: run, check, print-parameters, verify.
+// The geohazard command line: run, check, print-parameters, verify, element-test, mesh.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "fem_init/fem_stage.h"
+#include "meshes/profile_mesh.h"
 #include "pipelines/element_test.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/verification.h"
@@ -67,6 +68,17 @@ int main(int argc, char** argv) {
   element_test->add_flag("--overwrite", element.overwrite, "write into a non-empty output directory");
   element_test->add_flag("--no-plots", no_plots, "write the tables only");
 
+  std::string profile_file;
+  meshes::ProfileMeshOptions mesh_options;
+  auto* mesh = app.add_subcommand("mesh", "survey profile CSV -> .geo with physical groups -> .msh");
+  mesh->add_option("profile", profile_file, "profile CSV (format: docs/design.md)")->required();
+  mesh->add_option("--output,-o", mesh_options.output, ".geo to write (default: PROFILE.geo); "
+                                                      "the .msh goes beside it");
+  mesh->add_option("--size", mesh_options.mesh_size, "target cell size [m] (default: the CSV's "
+                                                     "mesh_size)")
+      ->check(CLI::PositiveNumber);
+  mesh->add_flag("--overwrite", mesh_options.overwrite, "replace an existing .geo / .msh");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -103,6 +115,10 @@ int main(int argc, char** argv) {
     if (*element_test) {
       element.plots = !no_plots;
       return pipelines::run_element_test(element);
+    }
+    if (*mesh) {
+      std::cout << meshes::describe(meshes::mesh_profile(profile_file, mesh_options));
+      return core::exit_ok;
     }
     if (*verify) {
       pipelines::VerifyOptions options;
