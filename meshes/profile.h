@@ -3,7 +3,7 @@
 /// an optional water table, read and checked line by line. meshes/profile_mesh.h turns it into a
 /// gmsh `.geo` and meshes it. Free of deal.II and gmsh headers.
 ///
-/// The format (docs/design.md, "Survey profiles"):
+/// The format (docs/design.md, "Meshes: survey profiles and reference sites"):
 ///
 ///     # name = ghazipur_like        profile name (default: the file name without extension)
 ///     # mesh_size = 5               target cell size [m] (required unless given by --size)
