@@ -362,7 +362,9 @@ class GmshSession {
 };
 
 /// Meshes geo into msh with the options read_gmsh uses for a `.geo` (meshes/gmsh_reader.cc).
-void mesh_geo(const std::string& geo, const std::string& msh, const std::string& name) {
+/// Returns whether recombination left triangles, so that every cell was split into four.
+bool mesh_geo(const std::string& geo, const std::string& msh, const std::string& name) {
+  bool subdivided = false;
   try {
     GmshSession session;
     gmsh::open(geo);
@@ -376,11 +378,13 @@ void mesh_geo(const std::string& geo, const std::string& msh, const std::string&
       gmsh::model::mesh::clear();
       gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 1);
       gmsh::model::mesh::generate(2);
+      subdivided = true;
     }
     gmsh::write(msh);
   } catch (const std::string& e) {
     throw core::InputError(name, "", "gmsh cannot mesh the profile: " + e);
   }
+  return subdivided;
 }
 
 }  // namespace
@@ -421,7 +425,7 @@ ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions
       out.flush();
       if (!out) throw core::InputError(s.geo, "", "cannot write " + geo_tmp);
     }
-    mesh_geo(geo_tmp, msh_tmp, csv);
+    s.subdivided = mesh_geo(geo_tmp, msh_tmp, csv);
     const GmshMesh mesh = read_gmsh(msh_tmp, "");
     s.n_cells = mesh.quads.size();
     for (const auto& [name, tag] : mesh.materials) {
@@ -459,7 +463,11 @@ std::string describe(const ProfileMeshSummary& s) {
     return r.empty() ? std::string("none") : r;
   };
   out << "profile " << s.profile << ": " << s.n_cells << " quadrilaterals (cell size "
-      << s.mesh_size << " m)\n";
+      << s.mesh_size << " m";
+  if (s.subdivided)
+    out << "; recombination left triangles, so every cell was split into four, of about "
+        << 0.5 * s.mesh_size << " m";
+  out << ")\n";
   for (const auto& [name, n] : s.material_cells)
     out << "  material " << name << ": " << n << " cells, " << std::fixed << std::setprecision(2)
         << s.material_area.at(name) << " m^2\n" << std::defaultfloat;

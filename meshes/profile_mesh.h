@@ -38,6 +38,8 @@ struct ProfileMeshSummary {
   std::string msh;                 ///< the `.msh` written beside it
   double mesh_size = 0;            ///< the cell size used [m]
   std::size_t n_cells = 0;         ///< quadrilaterals
+  /// Recombination left triangles, so every cell was split into four (as read_gmsh does).
+  bool subdivided = false;
   std::map<std::string, std::size_t> material_cells;  ///< cells per physical surface
   std::map<std::string, double> material_area;        ///< area per physical surface [m^2]
   std::vector<std::string> boundaries;                ///< physical curves on the outer boundary
