@@ -64,8 +64,9 @@ const char* known_keys = "name, mesh_size, base, left, right, below.POLYLINE";
 double ProfilePolyline::z(double x) const {
   if (x <= points.front()[0]) return points.front()[1];
   if (x >= points.back()[0]) return points.back()[1];
-  const auto it = std::upper_bound(points.begin(), points.end(), x,
-                                   [](double v, const std::array<double, 2>& p) { return v < p[0]; });
+  const auto it =
+      std::upper_bound(points.begin(), points.end(), x,
+                       [](double v, const std::array<double, 2>& p) { return v < p[0]; });
   const auto& b = *it;
   const auto& a = *(it - 1);
   if (x == a[0]) return a[1];
@@ -99,7 +100,7 @@ Profile read_profile(const std::string& file) {
   Profile p;
   p.file = file;
   p.name = std::filesystem::path(file).stem().string();
-  std::map<std::string, int> key_line;  // header key -> its line
+  std::map<std::string, int> key_line;           // header key -> its line
   std::map<std::string, std::string> below_key;  // polyline -> material from below.* keys
   std::map<std::string, ProfilePolyline> polylines;
   std::vector<std::string> order;  // polyline names in order of appearance
@@ -146,8 +147,8 @@ Profile read_profile(const std::string& file) {
     const auto fields = split(line, ',');
     if (!columns_seen) {
       if (fields != std::vector<std::string>{"polyline", "x", "z"})
-        r.fail(n, "expected the column line 'polyline,x,z' before the points, found '" + line +
-                      "'");
+        r.fail(n,
+               "expected the column line 'polyline,x,z' before the points, found '" + line + "'");
       columns_seen = true;
       continue;
     }
@@ -168,8 +169,9 @@ Profile read_profile(const std::string& file) {
       order.push_back(name);
     }
     if (!poly.points.empty() && x <= poly.points.back()[0])
-      r.fail(n, "x = " + fields[1] + " of polyline '" + name + "' is not larger than x = " +
-                    number(poly.points.back()[0]) + " on line " + std::to_string(poly.lines.back()) +
+      r.fail(n, "x = " + fields[1] + " of polyline '" + name +
+                    "' is not larger than x = " + number(poly.points.back()[0]) + " on line " +
+                    std::to_string(poly.lines.back()) +
                     ": the points of a polyline go left to right, x increasing");
     poly.points.push_back({x, z});
     poly.lines.push_back(n);
@@ -182,9 +184,11 @@ Profile read_profile(const std::string& file) {
   for (const auto& name : order) {
     const auto& poly = polylines.at(name);
     if (poly.points.size() < 2)
-      r.fail(poly.lines.front(), "polyline '" + name + "' has 1 point; a polyline needs at least 2");
+      r.fail(poly.lines.front(),
+             "polyline '" + name + "' has 1 point; a polyline needs at least 2");
   }
-  if (!key_line.count("base")) r.fail(n, "no '# base = Z' header key: the base elevation is required");
+  if (!key_line.count("base"))
+    r.fail(n, "no '# base = Z' header key: the base elevation is required");
 
   // Materials: every polyline but the water table names the material below it.
   for (const auto& [polyline, material] : below_key) {
@@ -203,9 +207,9 @@ Profile read_profile(const std::string& file) {
     }
     const auto m = below_key.find(name);
     if (m == below_key.end())
-      r.fail(poly.lines.front(), (name == "surface" ? "the ground surface" : "interface '" + name + "'") +
-                                     std::string(" names no material: add '# below.") + name +
-                                     " = MATERIAL'");
+      r.fail(poly.lines.front(),
+             (name == "surface" ? "the ground surface" : "interface '" + name + "'") +
+                 std::string(" names no material: add '# below.") + name + " = MATERIAL'");
     p.material_below[name] = m->second;
     if (name != "surface") p.interfaces.push_back(poly);
   }
@@ -214,7 +218,9 @@ Profile read_profile(const std::string& file) {
   p.left = left.value_or(p.surface.points.front()[0]);
   p.right = right.value_or(p.surface.points.back()[0]);
   if (p.right <= p.left)
-    r.fail(key_line.count("right") ? key_line.at("right") : key_line.count("left") ? key_line.at("left") : n,
+    r.fail(key_line.count("right")  ? key_line.at("right")
+           : key_line.count("left") ? key_line.at("left")
+                                    : n,
            "right extent " + number(p.right) + " is not larger than left extent " + number(p.left));
 
   // Geometry: evaluate every layer polyline at all their vertices inside the extent.
@@ -233,9 +239,9 @@ Profile read_profile(const std::string& file) {
 
   for (double x : xs)
     if (p.surface.z(x) <= p.base + tol)
-      r.fail(p.surface.line_at(x), "the ground surface at x = " + number(x) + " (z = " +
-                                       number(p.surface.z(x)) + ") is not above the base z = " +
-                                       number(p.base));
+      r.fail(p.surface.line_at(x), "the ground surface at x = " + number(x) +
+                                       " (z = " + number(p.surface.z(x)) +
+                                       ") is not above the base z = " + number(p.base));
   for (const auto& i : p.interfaces)
     for (double x : xs) {
       if (i.z(x) > p.surface.z(x) + tol)
@@ -257,10 +263,10 @@ Profile read_profile(const std::string& file) {
         const double d = A.z(x) - B.z(x);
         const int s = d > tol ? 1 : d < -tol ? -1 : 0;
         if (s != 0 && sign != 0 && s != sign)
-          r.fail(B.line_at(x_prev), "interface '" + B.name + "' crosses interface '" + A.name +
-                                        "' (line " + std::to_string(A.line_at(x_prev)) +
-                                        ") between x = " + number(x_prev) + " and x = " +
-                                        number(x) + "; interfaces may touch but not cross");
+          r.fail(B.line_at(x_prev),
+                 "interface '" + B.name + "' crosses interface '" + A.name + "' (line " +
+                     std::to_string(A.line_at(x_prev)) + ") between x = " + number(x_prev) +
+                     " and x = " + number(x) + "; interfaces may touch but not cross");
         if (s != 0) sign = s;
         x_prev = x;
       }

@@ -53,13 +53,13 @@ struct ProfilePolyline {
 
 /// A checked profile.
 struct Profile {
-  std::string file;        ///< the CSV it was read from
-  std::string name;        ///< profile name
-  double mesh_size = 0;    ///< target cell size [m]; 0 when the CSV gives none
-  double base = 0;         ///< elevation of the model's bottom [m]
-  double left = 0;         ///< left extent [m]
-  double right = 0;        ///< right extent [m]
-  ProfilePolyline surface; ///< the ground surface
+  std::string file;         ///< the CSV it was read from
+  std::string name;         ///< profile name
+  double mesh_size = 0;     ///< target cell size [m]; 0 when the CSV gives none
+  double base = 0;          ///< elevation of the model's bottom [m]
+  double left = 0;          ///< left extent [m]
+  double right = 0;         ///< right extent [m]
+  ProfilePolyline surface;  ///< the ground surface
   /// Layer interfaces, ordered from the top (the one right below the ground surface) down.
   std::vector<ProfilePolyline> interfaces;
   std::optional<ProfilePolyline> water_table;  ///< water table or leachate level

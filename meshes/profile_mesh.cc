@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,9 +25,9 @@ namespace fs = std::filesystem;
 
 /// A trapezoid between two consecutive distinct polylines over one interval [x_k, x_k+1].
 struct Cell {
-  std::size_t k = 0;             ///< interval
-  double lo[2] = {0, 0};         ///< bottom z at x_k and x_k+1 [m]
-  double hi[2] = {0, 0};         ///< top z at x_k and x_k+1 [m]
+  std::size_t k = 0;      ///< interval
+  double lo[2] = {0, 0};  ///< bottom z at x_k and x_k+1 [m]
+  double hi[2] = {0, 0};  ///< top z at x_k and x_k+1 [m]
   std::string material;
   std::string bottom_label, top_label;  ///< physical curve of the bottom and top edge ("" none)
 };
@@ -41,7 +42,8 @@ class ProfileGeometry {
     merge_cells();
   }
 
-  std::string geo(double mesh_size, const std::string& source);
+  std::string geo(double mesh_size, const std::string& source,
+                  const std::map<int, int>& surface_algorithm);
 
  private:
   void build_breakpoints();
@@ -71,9 +73,9 @@ class ProfileGeometry {
   std::size_t n_if_ = p_.interfaces.size();
   std::size_t surface_ = n_if_ + 1, water_ = n_if_ + 2;
   double tol_ = 0;
-  std::vector<double> xs_;                  // breakpoints
-  std::vector<std::vector<double>> z_;      // z_[k][f]
-  std::vector<std::vector<Cell>> cells_;    // cells_[k], bottom up
+  std::vector<double> xs_;                                                  // breakpoints
+  std::vector<std::vector<double>> z_;                                      // z_[k][f]
+  std::vector<std::vector<Cell>> cells_;                                    // cells_[k], bottom up
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> polygons_;  // (k, index) chains
 };
 
@@ -163,7 +165,7 @@ void ProfileGeometry::build_cells() {
         if (!p_.water_table) return "surface";
         const double w = raw(water_, xs_[k]) + raw(water_, xs_[k + 1]);
         return w >= a[surface_] + b[surface_] - 2 * tol_ ? "surface_below_water"
-                                                        : "surface_above_water";
+                                                         : "surface_above_water";
       }
       if (has(0)) return "base";
       if (has(water_) && water_here) return "water_table";
@@ -221,7 +223,8 @@ void ProfileGeometry::merge_cells() {
     }
 }
 
-std::string ProfileGeometry::geo(double mesh_size, const std::string& source) {
+std::string ProfileGeometry::geo(double mesh_size, const std::string& source,
+                                 const std::map<int, int>& surface_algorithm) {
   // Points: every cell corner, by breakpoint and z.
   std::vector<std::set<double>> heights(xs_.size());
   for (const auto& column : cells_)
@@ -266,7 +269,8 @@ std::string ProfileGeometry::geo(double mesh_size, const std::string& source) {
     const Cell& first = cells_[chain.front().first][chain.front().second];
     const Cell& last = cells_[chain.back().first][chain.back().second];
     const std::size_t k0 = first.k, k1 = last.k + 1;
-    for (const auto& [k, i] : chain) walk.emplace_back(point(k, cells_[k][i].lo[0]), cells_[k][i].bottom_label);
+    for (const auto& [k, i] : chain)
+      walk.emplace_back(point(k, cells_[k][i].lo[0]), cells_[k][i].bottom_label);
     const std::string right = k1 == xs_.size() - 1 ? "right" : "";
     const std::string left = k0 == 0 ? "left" : "";
     auto side = [&](const std::string& s, double z0, double z1) {
@@ -310,12 +314,25 @@ std::string ProfileGeometry::geo(double mesh_size, const std::string& source) {
   for (const auto& m : p_.materials()) out << " " << m;
   out << ".\n";
   if (p_.water_table)
-    out << "// Water table from polyline 'water_table': \"water_table\" inside the domain, the sides\n"
+    out << "// Water table from polyline 'water_table': \"water_table\" inside the domain, the "
+           "sides\n"
            "// and the surface split into *_below_water / *_above_water at it.\n";
   out << "lc = " << mesh_size << ";\n";
-  for (std::size_t i = 0; i < points.size(); ++i)
-    out << "Point(" << i + 1 << ") = {" << xs_[points[i].first] << ", " << points[i].second
-        << ", 0, lc};\n";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    // Where a layer is thinner than lc, the cells at its points shrink to its thickness (down
+    // to lc / 100): a neck meshed at lc folds quadrilaterals over each other.
+    const auto& [k, z] = points[i];
+    double gap = mesh_size;
+    const auto it = heights[k].find(z);
+    if (it != heights[k].begin()) gap = std::min(gap, z - *std::prev(it));
+    if (std::next(it) != heights[k].end()) gap = std::min(gap, *std::next(it) - z);
+    const double factor = std::max(0.01, gap / mesh_size);
+    out << "Point(" << i + 1 << ") = {" << xs_[k] << ", " << z << ", 0, ";
+    if (factor < 1)
+      out << std::setprecision(2) << factor << std::setprecision(15) << " * lc};\n";
+    else
+      out << "lc};\n";
+  }
   for (std::size_t i = 0; i < lines.size(); ++i)
     out << "Line(" << i + 1 << ") = {" << lines[i].a << ", " << lines[i].b << "};\n";
   auto list = [](const std::vector<int>& v) {
@@ -330,6 +347,9 @@ std::string ProfileGeometry::geo(double mesh_size, const std::string& source) {
     all.push_back(static_cast<int>(i + 1));
   }
   out << "Recombine Surface {" << list(all) << "};\n";
+  for (const auto& [surface, algorithm] : surface_algorithm)
+    out << "MeshAlgorithm Surface {" << surface << "} = " << algorithm
+        << ";  // the default folded cells here\n";
   for (const auto& m : p_.materials()) {
     std::vector<int> s;
     for (std::size_t i = 0; i < loops.size(); ++i)
@@ -361,10 +381,17 @@ class GmshSession {
   GmshSession& operator=(const GmshSession&) = delete;
 };
 
+/// Result of one meshing.
+struct MeshingOutcome {
+  bool subdivided = false;  ///< recombination left triangles: every cell was split into four
+  /// Surfaces with folded cells (quadrilaterals whose orientation is opposite to that of the
+  /// rest of their surface), with the number of such cells and one corner of one of them.
+  std::map<int, std::pair<std::size_t, std::array<double, 2>>> folded;
+};
+
 /// Meshes geo into msh with the options read_gmsh uses for a `.geo` (meshes/gmsh_reader.cc).
-/// Returns whether recombination left triangles, so that every cell was split into four.
-bool mesh_geo(const std::string& geo, const std::string& msh, const std::string& name) {
-  bool subdivided = false;
+MeshingOutcome mesh_geo(const std::string& geo, const std::string& msh, const std::string& name) {
+  MeshingOutcome outcome;
   try {
     GmshSession session;
     gmsh::open(geo);
@@ -378,19 +405,46 @@ bool mesh_geo(const std::string& geo, const std::string& msh, const std::string&
       gmsh::model::mesh::clear();
       gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 1);
       gmsh::model::mesh::generate(2);
-      subdivided = true;
+      outcome.subdivided = true;
+    }
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords, parametric;
+    gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
+    std::map<std::size_t, std::array<double, 2>> xz;
+    for (std::size_t i = 0; i < node_tags.size(); ++i)
+      xz[node_tags[i]] = {coords[3 * i], coords[3 * i + 1]};
+    gmsh::vectorpair surfaces;
+    gmsh::model::getEntities(surfaces, 2);
+    for (const auto& [dim, tag] : surfaces) {
+      gmsh::model::mesh::getElements(types, tags, nodes, 2, tag);
+      std::vector<std::array<double, 2>> positive, negative;
+      for (std::size_t t = 0; t < types.size(); ++t) {
+        if (types[t] != 3) continue;
+        for (std::size_t c = 0; c < tags[t].size(); ++c) {
+          double area = 0;
+          for (int v = 0; v < 4; ++v) {
+            const auto& a = xz.at(nodes[t][4 * c + v]);
+            const auto& b = xz.at(nodes[t][4 * c + (v + 1) % 4]);
+            area += a[0] * b[1] - b[0] * a[1];
+          }
+          (area > 0 ? positive : negative).push_back(xz.at(nodes[t][4 * c]));
+        }
+      }
+      const auto& minority = positive.size() < negative.size() ? positive : negative;
+      if (!minority.empty()) outcome.folded[tag] = {minority.size(), minority.front()};
     }
     gmsh::write(msh);
   } catch (const std::string& e) {
     throw core::InputError(name, "", "gmsh cannot mesh the profile: " + e);
   }
-  return subdivided;
+  return outcome;
 }
 
 }  // namespace
 
-std::string profile_geo(const Profile& profile, double mesh_size, const std::string& source) {
-  return ProfileGeometry(profile).geo(mesh_size, source);
+std::string profile_geo(const Profile& profile, double mesh_size, const std::string& source,
+                        const std::map<int, int>& surface_algorithm) {
+  return ProfileGeometry(profile).geo(mesh_size, source, surface_algorithm);
 }
 
 ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions& options) {
@@ -400,7 +454,8 @@ ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions
   s.mesh_size = options.mesh_size > 0 ? options.mesh_size : profile.mesh_size;
   if (s.mesh_size <= 0)
     throw core::InputError(csv, "", "no mesh size: add '# mesh_size = H' or pass --size H");
-  s.geo = options.output.empty() ? fs::path(csv).replace_extension(".geo").string() : options.output;
+  s.geo =
+      options.output.empty() ? fs::path(csv).replace_extension(".geo").string() : options.output;
   if (fs::path(s.geo).extension() != ".geo")
     throw core::InputError(s.geo, "", "the output must be a .geo file");
   s.msh = fs::path(s.geo).replace_extension(".msh").string();
@@ -414,18 +469,38 @@ ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions
       throw core::InputError(f, "", "exists; pass --overwrite to replace it");
   }
 
-  const std::string text = profile_geo(profile, s.mesh_size, fs::path(csv).filename().string());
-  const std::string stem = "." + fs::path(s.geo).stem().string() + ".tmp-" + std::to_string(getpid());
+  const std::string stem =
+      "." + fs::path(s.geo).stem().string() + ".tmp-" + std::to_string(getpid());
   const std::string geo_tmp = (dir / (stem + ".geo")).string();
   const std::string msh_tmp = (dir / (stem + ".msh")).string();
   try {
-    {
-      std::ofstream out(geo_tmp, std::ios::trunc);
-      out << text;
-      out.flush();
-      if (!out) throw core::InputError(s.geo, "", "cannot write " + geo_tmp);
+    // gmsh's Frontal-Delaunay can fold cells in thin wedges (where a layer or the water table
+    // meets the ground at a small angle); such surfaces are meshed again with Delaunay, then
+    // MeshAdapt, recorded in the .geo so that read_gmsh makes the same mesh.
+    std::map<int, int> algorithm;
+    for (int attempt = 0;; ++attempt) {
+      {
+        std::ofstream out(geo_tmp, std::ios::trunc);
+        out << profile_geo(profile, s.mesh_size, fs::path(csv).filename().string(), algorithm);
+        out.flush();
+        if (!out) throw core::InputError(s.geo, "", "cannot write " + geo_tmp);
+      }
+      const MeshingOutcome outcome = mesh_geo(geo_tmp, msh_tmp, csv);
+      s.subdivided = outcome.subdivided;
+      if (outcome.folded.empty()) break;
+      for (const auto& [surface, fold] : outcome.folded) {
+        int& a = algorithm[surface];
+        if (a == 1) {
+          std::ostringstream where;
+          where << "(" << fold.second[0] << ", " << fold.second[1] << ")";
+          throw core::InputError(csv, "", "gmsh folds " + std::to_string(fold.first) +
+                                              " cells of surface " + std::to_string(surface) +
+                                              " near " + where.str() +
+                                              " with every algorithm; try another --size");
+        }
+        a = a == 0 ? 5 : 1;
+      }
     }
-    s.subdivided = mesh_geo(geo_tmp, msh_tmp, csv);
     const GmshMesh mesh = read_gmsh(msh_tmp, "");
     s.n_cells = mesh.quads.size();
     for (const auto& [name, tag] : mesh.materials) {
@@ -470,7 +545,8 @@ std::string describe(const ProfileMeshSummary& s) {
   out << ")\n";
   for (const auto& [name, n] : s.material_cells)
     out << "  material " << name << ": " << n << " cells, " << std::fixed << std::setprecision(2)
-        << s.material_area.at(name) << " m^2\n" << std::defaultfloat;
+        << s.material_area.at(name) << " m^2\n"
+        << std::defaultfloat;
   out << "  boundaries: " << join(s.boundaries) << "\n";
   out << "  interfaces: " << join(s.interfaces) << "\n";
   out << "wrote " << s.geo << "\nwrote " << s.msh << "\n";

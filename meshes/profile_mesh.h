@@ -21,8 +21,10 @@
 namespace geohazard::meshes {
 
 /// The text of the `.geo` of a profile with target cell size mesh_size [m]; source names the
-/// CSV in its header comment.
-std::string profile_geo(const Profile& profile, double mesh_size, const std::string& source);
+/// CSV in its header comment; surface_algorithm sets gmsh's Mesh.Algorithm of single surfaces
+/// (by surface number; mesh_profile sets it where the default folds cells).
+std::string profile_geo(const Profile& profile, double mesh_size, const std::string& source,
+                        const std::map<int, int>& surface_algorithm = {});
 
 /// Options of `geohazard mesh`.
 struct ProfileMeshOptions {
@@ -33,11 +35,11 @@ struct ProfileMeshOptions {
 
 /// What `geohazard mesh` wrote.
 struct ProfileMeshSummary {
-  std::string profile;             ///< profile name
-  std::string geo;                 ///< the `.geo` written
-  std::string msh;                 ///< the `.msh` written beside it
-  double mesh_size = 0;            ///< the cell size used [m]
-  std::size_t n_cells = 0;         ///< quadrilaterals
+  std::string profile;      ///< profile name
+  std::string geo;          ///< the `.geo` written
+  std::string msh;          ///< the `.msh` written beside it
+  double mesh_size = 0;     ///< the cell size used [m]
+  std::size_t n_cells = 0;  ///< quadrilaterals
   /// Recombination left triangles, so every cell was split into four (as read_gmsh does).
   bool subdivided = false;
   std::map<std::string, std::size_t> material_cells;  ///< cells per physical surface

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
 
   std::string profile_file;
   meshes::ProfileMeshOptions mesh_options;
-  auto* mesh = app.add_subcommand("mesh", "survey profile CSV -> .geo with physical groups -> .msh");
+  auto* mesh = app.add_subcommand("mesh", "survey profile CSV -> .geo with named groups -> .msh");
   mesh->add_option("profile", profile_file, "profile CSV (format: docs/design.md)")->required();
   mesh->add_option("--output,-o", mesh_options.output, ".geo to write (default: PROFILE.geo); "
                                                       "the .msh goes beside it");

@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <random>
 #include <sstream>
 
 #include "meshes/gmsh_reader.h"
@@ -28,8 +30,8 @@ namespace {
 const std::string sites = std::string(GEOHAZARD_SOURCE_DIR) + "/meshes/sites";
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) /
-                       ("mesh_profile_test-" + std::to_string(getpid())) / name;
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("mesh_profile_test-" + std::to_string(getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -141,10 +143,10 @@ TEST(MeshProfile, MeshTilesTheProfilePolygonWithNamedGroups) {
   EXPECT_GT(m.quads.size(), 200u);
 
   EXPECT_EQ(names(m.materials), (std::vector<std::string>{"clay", "sand"}));
-  EXPECT_EQ(names(m.boundaries),
-            (std::vector<std::string>{"base", "left_above_water", "left_below_water",
-                                      "right_below_water", "surface_above_water",
-                                      "surface_below_water"}));
+  EXPECT_EQ(
+      names(m.boundaries),
+      (std::vector<std::string>{"base", "left_above_water", "left_below_water", "right_below_water",
+                                "surface_above_water", "surface_below_water"}));
   EXPECT_EQ(names(m.interfaces), (std::vector<std::string>{"water_table"}));
 
   // Areas from the profile's points by the shoelace formula.
@@ -202,6 +204,77 @@ a,40,4
   EXPECT_EQ(read_text(dir / "out.geo").find("lc = 1;") != std::string::npos, true);
 }
 
+TEST(MeshProfile, RandomProfilesTileTheirLayers) {
+  // Random grounds with up to three interfaces on the ground's abscissae (which touch each
+  // other and the ground where their depth fractions are equal or 1) and a water table on
+  // abscissae of its own that crosses everything: every layer's meshed area must equal its
+  // integral, exact by the trapezoid rule on the union of the abscissae.
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto dir = scratch("random");
+  for (int trial = 0; trial < 12; ++trial) {
+    const double base = -5 - 10 * u(rng);
+    const int n = 3 + static_cast<int>(6 * u(rng));
+    std::vector<double> x{0};
+    for (int i = 1; i < n; ++i) x.push_back(x.back() + 2 + 20 * u(rng));
+    std::vector<double> ground;
+    for (int i = 0; i < n; ++i) ground.push_back(5 + 15 * u(rng));
+    const int n_if = static_cast<int>(4 * u(rng));
+    const double levels[] = {1, 1, 0.8, 0.5, 0.5, 0.2, 0};
+    std::vector<std::vector<double>> fraction(n_if, std::vector<double>(n));
+    for (int i = 0; i < n; ++i) {
+      std::vector<double> f;
+      for (int j = 0; j < n_if; ++j) f.push_back(levels[static_cast<int>(7 * u(rng))]);
+      std::sort(f.rbegin(), f.rend());
+      for (int j = 0; j < n_if; ++j) fraction[j][i] = f[j];
+    }
+    std::ostringstream csv;
+    csv << std::setprecision(17) << "# base = " << base << "\n# mesh_size = 3\n"
+        << "# below.surface = top\n";
+    for (int j = 0; j < n_if; ++j) csv << "# below.i" << j << " = m" << j << "\n";
+    csv << "polyline,x,z\n";
+    for (int i = 0; i < n; ++i) csv << "surface," << x[i] << "," << ground[i] << "\n";
+    std::vector<std::vector<double>> layer(n_if, std::vector<double>(n));
+    for (int j = 0; j < n_if; ++j)
+      for (int i = 0; i < n; ++i) {
+        layer[j][i] = base + fraction[j][i] * (ground[i] - base);
+        csv << "i" << j << "," << x[i] << "," << layer[j][i] << "\n";
+      }
+    double wx = -5 * u(rng);
+    while (wx < x.back() + 5) {
+      csv << "water_table," << wx << "," << base - 2 + 24 * u(rng) << "\n";
+      wx += 1 + 15 * u(rng);
+    }
+    const std::string file = write(dir / ("trial" + std::to_string(trial) + ".csv"), csv.str());
+    SCOPED_TRACE(csv.str());
+    const auto s = meshes::mesh_profile(file, {});
+    const GmshMesh m = read_gmsh(s.msh, "");
+    auto area = material_areas(m);
+    auto integral = [&](const std::vector<double>& hi, const std::vector<double>& lo) {
+      double a = 0;
+      for (int i = 0; i + 1 < n; ++i)
+        a += 0.5 * (x[i + 1] - x[i]) * (hi[i] - lo[i] + hi[i + 1] - lo[i + 1]);
+      return a;
+    };
+    const std::vector<double> bottom(n, base);
+    const double total = integral(ground, bottom);
+    double meshed = 0;
+    for (const auto& [name, a] : area) meshed += a;
+    EXPECT_NEAR(meshed, total, 1e-9 * total);
+    for (int j = 0; j <= n_if; ++j) {
+      const auto& hi = j == 0 ? ground : layer[j - 1];
+      const auto& lo = j == n_if ? bottom : layer[j];
+      const std::string name = j == 0 ? "top" : "m" + std::to_string(j - 1);
+      EXPECT_NEAR(area.count(name) ? area.at(name) : 0.0, integral(hi, lo), 1e-9 * total) << name;
+    }
+    EXPECT_NEAR(boundary_length(m, "base"), x.back(), 1e-9 * x.back());
+    double left = 0;
+    for (const char* b : {"left_below_water", "left_above_water"})
+      if (m.boundaries.count(b)) left += boundary_length(m, b);
+    EXPECT_NEAR(left, ground.front() - base, 1e-9 * total);
+  }
+}
+
 TEST(MeshProfile, BadProfilesNameTheFileAndTheLine) {
   struct Case {
     std::string name, text;
@@ -211,7 +284,8 @@ TEST(MeshProfile, BadProfilesNameTheFileAndTheLine) {
   const std::vector<Case> cases = {
       {"empty", "", {"line 1", "empty"}},
       {"blank_only", "\n\n  \n", {"line 1", "empty"}},
-      {"x_not_increasing", head + "polyline,x,z\nsurface,0,1\nsurface,10,2\nsurface,5,1\n",
+      {"x_not_increasing",
+       head + "polyline,x,z\nsurface,0,1\nsurface,10,2\nsurface,5,1\n",
        {"line 7", "x = 5", "line 6", "increasing"}},
       {"interface_crosses_surface",
        head + "# below.clay = clay\npolyline,x,z\nsurface,0,2\nsurface,10,2\nclay,0,0\n"
@@ -225,26 +299,35 @@ TEST(MeshProfile, BadProfilesNameTheFileAndTheLine) {
        head + "# below.clay = clay\npolyline,x,z\nsurface,0,2\nsurface,10,2\nclay,0,0\n"
               "clay,10,-6\n",
        {"line 9", "below the base"}},
-      {"missing_column", head + "polyline,x,z\nsurface,0,1\nsurface,10\n",
+      {"missing_column",
+       head + "polyline,x,z\nsurface,0,1\nsurface,10\n",
        {"line 6", "missing columns"}},
       {"extra_column", head + "polyline,x,z\nsurface,0,1,3\n", {"line 5", "expected 3"}},
       {"no_column_line", head + "surface,0,1\nsurface,10,1\n", {"line 4", "polyline,x,z"}},
-      {"not_a_number", head + "polyline,x,z\nsurface,0,1\nsurface,ten,1\n",
+      {"not_a_number",
+       head + "polyline,x,z\nsurface,0,1\nsurface,ten,1\n",
        {"line 6", "'ten' is not a number", "column x"}},
       {"header_not_a_number", "# base = low\n", {"line 1", "'low'"}},
-      {"unknown_key", "# base = 0\n# mesh_sise = 2\n", {"line 2", "unknown header key 'mesh_sise'"}},
+      {"unknown_key",
+       "# base = 0\n# mesh_sise = 2\n",
+       {"line 2", "unknown header key 'mesh_sise'"}},
       {"repeated_key", "# base = 0\n# base = 1\n", {"line 2", "twice", "line 1"}},
       {"one_point", head + "polyline,x,z\nsurface,0,1\n", {"line 5", "1 point", "at least 2"}},
-      {"no_surface", "# base = 0\n# below.a = a\npolyline,x,z\na,0,1\na,1,1\n",
+      {"no_surface",
+       "# base = 0\n# below.a = a\npolyline,x,z\na,0,1\na,1,1\n",
        {"line 5", "no 'surface' polyline"}},
-      {"no_material", "# base = 0\npolyline,x,z\nsurface,0,1\nsurface,1,1\n",
+      {"no_material",
+       "# base = 0\npolyline,x,z\nsurface,0,1\nsurface,1,1\n",
        {"line 3", "names no material", "below.surface"}},
-      {"material_of_unknown_polyline", head + "# below.sand = sand\npolyline,x,z\nsurface,0,1\n"
-                                              "surface,1,1\n",
+      {"material_of_unknown_polyline",
+       head + "# below.sand = sand\npolyline,x,z\nsurface,0,1\n"
+              "surface,1,1\n",
        {"line 4", "no polyline 'sand'"}},
-      {"surface_below_base", head + "polyline,x,z\nsurface,0,1\nsurface,10,-5\n",
+      {"surface_below_base",
+       head + "polyline,x,z\nsurface,0,1\nsurface,10,-5\n",
        {"line 6", "not above the base"}},
-      {"no_base", "# below.surface = soil\npolyline,x,z\nsurface,0,1\nsurface,1,1\n",
+      {"no_base",
+       "# below.surface = soil\npolyline,x,z\nsurface,0,1\nsurface,1,1\n",
        {"line 4", "base"}},
   };
   const auto dir = scratch("bad");
@@ -300,8 +383,9 @@ CliRun run_mesh(const fs::path& dir, const std::string& args) {
 
 TEST(MeshProfileCli, BadProfileExitsWith2NamingTheLineAndWritesNothing) {
   const auto dir = scratch("cli_bad");
-  write(dir / "bad.csv", "# base = 0\n# below.surface = soil\npolyline,x,z\nsurface,0,1\n"
-                         "surface,1,abc\n");
+  write(dir / "bad.csv",
+        "# base = 0\n# below.surface = soil\npolyline,x,z\nsurface,0,1\n"
+        "surface,1,abc\n");
   const CliRun r = run_mesh(dir, "bad.csv");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("bad.csv: line 5"), std::string::npos) << r.err;
