@@ -1,6 +1,7 @@
 #include "meshes/profile.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
