@@ -29,9 +29,23 @@ namespace {
 
 const std::string sites = std::string(GEOHAZARD_SOURCE_DIR) + "/meshes/sites";
 
+/// The scratch folder of this run (the process id keeps concurrent runs apart); removed when
+/// the test program ends.
+const fs::path& scratch_root() {
+  struct Root {
+    fs::path path =
+        fs::path(testing::TempDir()) / ("mesh_profile_test-" + std::to_string(getpid()));
+    ~Root() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Root root;
+  return root.path;
+}
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::path(testing::TempDir()) / ("mesh_profile_test-" + std::to_string(getpid())) / name;
+  const fs::path dir = scratch_root() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
