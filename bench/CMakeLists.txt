@@ -23,3 +23,12 @@ add_custom_target(benchmark-soil
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   USES_TERMINAL
   COMMENT "Bui collapse soil benchmark against water (bench/run_soil_benchmarks.py)")
+# The FEM stage on the dumpsite section at about 2e4-8e5 DoFs, 1 and 2 MPI ranks
+# (bench/run_fem_benchmark.py; about 2 minutes):
+#   cmake --build <build dir> --target benchmark-fem
+add_custom_target(benchmark-fem
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fem_benchmark.py --binary $<TARGET_FILE:geohazard>
+  DEPENDS geohazard
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  USES_TERMINAL
+  COMMENT "FEM benchmark on the dumpsite section (bench/run_fem_benchmark.py)")
