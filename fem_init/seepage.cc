@@ -258,15 +258,7 @@ double Seepage::assemble_newton(bool with_matrix) {
         }
       }
     }
-    for (unsigned f = 0; f < cell->n_faces(); ++f) {
-      if (!cell->face(f)->at_boundary()) continue;
-      const auto b = boundaries_.find(cell->face(f)->boundary_id());
-      if (b == boundaries_.end() || b->second.type != Type::flux) continue;
-      ffv.reinit(cell, f);
-      for (unsigned q = 0; q < face_quadrature.size(); ++q)
-        for (unsigned i = 0; i < n_dofs; ++i)
-          cell_rhs(i) += b->second.value * ffv.shape_value(i, q) * ffv.JxW(q);
-    }
+    add_inflow(cell, ffv, cell_rhs);
     cell->get_dof_indices(dofs);
     if (with_matrix)
       zero_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_,
@@ -277,6 +269,19 @@ double Seepage::assemble_newton(bool with_matrix) {
   if (with_matrix) system_matrix_.compress(VectorOperation::add);
   system_rhs_.compress(VectorOperation::add);
   return system_rhs_.l2_norm();
+}
+
+void Seepage::add_inflow(const DoFHandler<2>::active_cell_iterator& cell, FEFaceValues<2>& ffv,
+                         Vector<double>& cell_rhs) const {
+  for (unsigned f = 0; f < cell->n_faces(); ++f) {
+    if (!cell->face(f)->at_boundary()) continue;
+    const auto b = boundaries_.find(cell->face(f)->boundary_id());
+    if (b == boundaries_.end() || b->second.type != Type::flux) continue;
+    ffv.reinit(cell, f);
+    for (unsigned q = 0; q < ffv.n_quadrature_points; ++q)
+      for (unsigned i = 0; i < cell_rhs.size(); ++i)
+        cell_rhs(i) += b->second.value * ffv.shape_value(i, q) * ffv.JxW(q);
+  }
 }
 
 void Seepage::assemble_system(bool with_constraints, const TrilinosWrappers::MPI::Vector& kr_head,
@@ -314,15 +319,7 @@ void Seepage::assemble_system(bool with_constraints, const TrilinosWrappers::MPI
         }
       }
     }
-    for (unsigned f = 0; f < cell->n_faces(); ++f) {
-      if (!cell->face(f)->at_boundary()) continue;
-      const auto b = boundaries_.find(cell->face(f)->boundary_id());
-      if (b == boundaries_.end() || b->second.type != Type::flux) continue;
-      ffv.reinit(cell, f);
-      for (unsigned q = 0; q < face_quadrature.size(); ++q)
-        for (unsigned i = 0; i < n_dofs; ++i)
-          cell_rhs(i) += b->second.value * ffv.shape_value(i, q) * ffv.JxW(q);
-    }
+    add_inflow(cell, ffv, cell_rhs);
     cell->get_dof_indices(dofs);
     if (with_constraints) {
       constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_,

@@ -17,6 +17,8 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
@@ -100,6 +102,9 @@ class Seepage {
   /// node switched.
   bool update_seepage_faces(const dealii::TrilinosWrappers::MPI::Vector& kr_head);
   void compute_inflow();
+  /// Adds the prescribed inflow (rainfall) of the cell's flux faces to cell_rhs.
+  void add_inflow(const dealii::DoFHandler<2>::active_cell_iterator& cell,
+                  dealii::FEFaceValues<2>& ffv, dealii::Vector<double>& cell_rhs) const;
   /// f(retention, psi) at the points of quadrature in each locally owned cell (index cell *
   /// n_q + q), 0 elsewhere.
   template <typename F>

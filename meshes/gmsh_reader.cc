@@ -9,24 +9,12 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "meshes/gmsh_session.h"
 
 namespace geohazard::meshes {
 
 namespace {
 
-/// gmsh keeps one global model: a session initialises it for one read and always finalises.
-class GmshSession {
- public:
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    gmsh::option::setNumber("General.NumThreads", 1);
-  }
-  ~GmshSession() { gmsh::finalize(); }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-};
 
 /// Runs a gmsh call; gmsh reports errors by throwing a std::string (General.AbortOnError = 2).
 template <typename F>

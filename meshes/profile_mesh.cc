@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "meshes/gmsh_session.h"
 #include "meshes/gmsh_reader.h"
 
 namespace geohazard::meshes {
@@ -367,19 +368,6 @@ std::string ProfileGeometry::geo(double mesh_size, const std::string& source,
   return out.str();
 }
 
-/// gmsh keeps one global model: a session initialises it for one meshing and always finalises.
-class GmshSession {
- public:
-  GmshSession() {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    gmsh::option::setNumber("General.NumThreads", 1);
-  }
-  ~GmshSession() { gmsh::finalize(); }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
-};
 
 /// Result of one meshing.
 struct MeshingOutcome {
