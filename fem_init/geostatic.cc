@@ -1,9 +1,13 @@
 #include "fem_init/geostatic.h"
 
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
+
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
@@ -210,8 +214,40 @@ void Geostatic::solve() {
     data.higher_order_elements = settings_.degree > 1;
     data.smoother_sweeps = 2;
     data.aggregation_threshold = 0.02;
+    // Near-null space of plane elasticity: the two translations and the in-plane rotation.
+    // deal.II 9.4 passes only the (boolean) translations, so the three vectors go to ML's
+    // parameter list directly; without the rotation the CG iterations grew with the mesh (74,
+    // 106, 159 on the dumpsite at 5e4, 2e5, 8e5 DoFs).
+    Teuchos::ParameterList ml;
+    std::unique_ptr<Epetra_MultiVector> translations;
+    data.set_parameters(ml, translations, system_matrix_);
+    std::map<types::global_dof_index, Point<2>> points;
+    DoFTools::map_dofs_to_support_points(MappingQ1<2>(), dof_handler_, points);
+    const IndexSet x_dofs = DoFTools::extract_dofs(dof_handler_, ComponentMask(std::vector<bool>{true, false}));
+    const unsigned n_local = owned_.n_elements();
+    double sum[3] = {0, 0, 0};
+    for (unsigned i = 0; i < n_local; ++i) {
+      const Point<2>& p = points.at(owned_.nth_index_in_set(i));
+      sum[0] += p[0];
+      sum[1] += p[1];
+      sum[2] += 1;
+    }
+    for (double& x : sum) x = Utilities::MPI::sum(x, comm_);
+    const Point<2> centre(sum[0] / sum[2], sum[1] / sum[2]);
+    std::vector<double> null_space(3 * n_local, 0.0);
+    for (unsigned i = 0; i < n_local; ++i) {
+      const auto dof = owned_.nth_index_in_set(i);
+      const Tensor<1, 2> p = points.at(dof) - centre;
+      const bool x = x_dofs.is_element(dof);
+      null_space[i] = x ? 1 : 0;
+      null_space[n_local + i] = x ? 0 : 1;
+      null_space[2 * n_local + i] = x ? -p[1] : p[0];
+    }
+    ml.set("null space: type", "pre-computed");
+    ml.set("null space: dimension", 3);
+    ml.set("null space: vectors", null_space.data());
     TrilinosWrappers::PreconditionAMG amg;
-    amg.initialize(system_matrix_, data);
+    amg.initialize(system_matrix_, ml);
     SolverControl control(std::max<unsigned>(1000, 4 * owned_.size()),
                           settings_.solver_tolerance * rhs_norm);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
