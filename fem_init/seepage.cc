@@ -43,16 +43,9 @@ const MaterialProperties& Seepage::material(unsigned id) const { return material
 void Seepage::run() {
   setup_system();
   summary_.newton = settings_.seepage.method == SeepageMethod::newton;
-  if (summary_.newton)
-    run_newton();
-  else
-    run_picard();
+  iterate(summary_.newton);
   compute_inflow();
 }
-
-void Seepage::run_newton() { iterate(true); }
-
-void Seepage::run_picard() { iterate(false); }
 
 double Seepage::picard_step(double omega) {
   TrilinosWrappers::MPI::Vector previous(owned_, comm_);

@@ -76,8 +76,6 @@ class Seepage {
 
  private:
   void setup_system();
-  void run_newton();
-  void run_picard();
   /// The nonlinear loop: Picard steps, and Newton steps near the solution if newton.
   void iterate(bool newton);
   /// One Picard step from head_, under-relaxed by omega; returns max |dh| / head range.

@@ -9,27 +9,45 @@
 #include <sstream>
 
 #include "core/files.h"
+#include "fem_init/fem_stage.h"
 #include "pipelines/scene.h"
 
 namespace fs = std::filesystem;
 
 namespace geohazard::pipelines {
 
+namespace {
+/// An empty options.output_dir/runs/run_name, and the thread count of the options.
+std::string prepare_run(const VerifyOptions& options, const std::string& run_name) {
+  const std::string dir = options.output_dir + "/runs/" + run_name;
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir);
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  return dir;
+}
+}  // namespace
+
 CaseRun run_case(const VerifyOptions& options, const std::string& scene_file,
                  const std::vector<std::string>& overrides, const std::string& run_name) {
   CaseRun out;
   out.scene = std::make_shared<Scene>(scene_file, overrides);
   Scene& scene = *out.scene;
-  out.output_dir = options.output_dir + "/runs/" + run_name;
-  std::error_code ec;
-  fs::remove_all(out.output_dir, ec);
-  fs::create_directories(out.output_dir);
-  if (options.threads > 0) omp_set_num_threads(options.threads);
+  out.output_dir = prepare_run(options, run_name);
   sph::SphStage* stage = scene.sph_stage();
   stage->set_progress(false);
   out.result = stage->run(out.output_dir);
   out.summary = stage->summary().rows();
   out.summary_columns = stage->summary().columns();
+  return out;
+}
+
+FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_file,
+                        const std::vector<std::string>& overrides, const std::string& run_name) {
+  FemCaseRun out;
+  out.scene = std::make_shared<Scene>(options.scenes_dir + "/" + scene_file, overrides);
+  out.output_dir = prepare_run(options, run_name);
+  out.record = out.scene->fem_stage()->run(out.output_dir);
   return out;
 }
 

@@ -3,6 +3,7 @@
 /// directory and write a case table.
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,22 @@ struct CaseRun {
   std::shared_ptr<Scene> scene;              ///< the scene, holding the final particle state
 };
 
-/// Runs scene_file with overrides into a fresh directory under options.output_dir/runs/.
+/// Result of one FEM-stage run of a scene.
+struct FemCaseRun {
+  nlohmann::ordered_json record;  ///< the fem stage's record of run.json
+  std::string output_dir;         ///< where the run wrote its files (fem/ below it)
+  std::shared_ptr<Scene> scene;   ///< the scene, holding the stage with its fields
+};
+
+/// Runs the SPH stage of scene_file with overrides into a fresh directory under
+/// options.output_dir/runs/, with options.threads OpenMP threads.
 CaseRun run_case(const VerifyOptions& options, const std::string& scene_file,
                  const std::vector<std::string>& overrides, const std::string& run_name);
+
+/// Runs the FEM stage of scene_file (relative to options.scenes_dir) with overrides into a
+/// fresh directory options.output_dir/runs/run_name, with options.threads OpenMP threads.
+FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_file,
+                        const std::vector<std::string>& overrides, const std::string& run_name);
 
 /// Writes rows as CSV with the header; values are written with 8 significant digits.
 void write_table(const std::string& path, const std::vector<std::string>& header,

@@ -1,7 +1,6 @@
 #include "pipelines/verify/geostatic.h"
 
 #include <cmath>
-#include <filesystem>
 #include <sstream>
 
 #include "core/log.h"
@@ -22,16 +21,13 @@ struct ColumnRun {
 };
 
 ColumnRun run_column(const VerifyOptions& options, int level, const std::string& method) {
-  const std::string scene_file = options.scenes_dir + "/fem-k0-column.prm";
-  Scene scene(scene_file, {"fem.refinements=" + std::to_string(level),
-                           "fem.geostatic.method=" + method});
-  const std::string dir =
-      options.output_dir + "/runs/fem-k0-column-" + method + "-level" + std::to_string(level);
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  std::filesystem::create_directories(dir);
+  const FemCaseRun run = run_fem_case(
+      options, "fem-k0-column.prm",
+      {"fem.refinements=" + std::to_string(level), "fem.geostatic.method=" + method},
+      "fem-k0-column-" + method + "-level" + std::to_string(level));
+  Scene& scene = *run.scene;
   ColumnRun out;
-  out.record = scene.fem_stage()->run(dir);
+  out.record = run.record;
   const auto& prm = scene.parameters();
   const double g = prm.real("fem.gravity");
   // The column of fem-k0-column.prm: H = 10 m, rho = 2000 kg/m^3, nu = 0.3.

@@ -2,7 +2,6 @@
 // dam (Charny), the dam with a toe drain (Kozeny) and the unsaturated column at steady
 // infiltration (Gardner), each at several mesh levels (fem.refinements).
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -16,7 +15,7 @@ namespace geohazard::pipelines {
 
 namespace {
 
-/// One FEM run of a seepage scene into runs/<name>-level<k>.
+/// One FEM run of a seepage scene into runs/<name>-level<k>, with the nodal heads.
 struct SeepageRun {
   nlohmann::ordered_json record;
   std::vector<double> heads;  ///< x, y, h per node
@@ -24,16 +23,11 @@ struct SeepageRun {
 };
 
 SeepageRun run_seepage(const VerifyOptions& options, const std::string& scene_file,
-                       std::vector<std::string> overrides, const std::string& name, int level) {
-  Scene scene(options.scenes_dir + "/" + scene_file, std::move(overrides));
-  SeepageRun r;
-  r.dir = options.output_dir + "/runs/" + name + "-level" + std::to_string(level);
-  std::error_code ec;
-  std::filesystem::remove_all(r.dir, ec);
-  std::filesystem::create_directories(r.dir);
-  r.record = scene.fem_stage()->run(r.dir);
-  r.heads = scene.fem_stage()->nodal_heads();
-  return r;
+                       const std::vector<std::string>& overrides, const std::string& name,
+                       int level) {
+  const FemCaseRun run =
+      run_fem_case(options, scene_file, overrides, name + "-level" + std::to_string(level));
+  return {run.record, run.scene->fem_stage()->nodal_heads(), run.output_dir};
 }
 
 double seepage_seconds(const SeepageRun& r) {

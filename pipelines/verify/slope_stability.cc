@@ -1,7 +1,6 @@
 // Griffiths & Lane (1999), Example 1: factor of safety of a homogeneous 2:1 slope by strength
 // reduction, at several mesh sizes (verification_cases.md).
 #include <cmath>
-#include <filesystem>
 #include <sstream>
 
 #include "core/log.h"
@@ -21,13 +20,11 @@ SlopeLevel run_fem_slope_level(const VerifyOptions& options, int level) {
   SlopeLevel l;
   l.level = level;
   l.element_size = 2.0 / std::pow(std::sqrt(2.0), level);
-  Scene scene(options.scenes_dir + "/griffiths-lane-slope.prm",
-              {"fem.refinements=0", "fem.mesh_size_factor=" + std::to_string(l.element_size)});
-  const std::string dir = options.output_dir + "/runs/fem-slope-level" + std::to_string(level);
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  std::filesystem::create_directories(dir);
-  const nlohmann::ordered_json r = scene.fem_stage()->run(dir);
+  const nlohmann::ordered_json r =
+      run_fem_case(options, "griffiths-lane-slope.prm",
+                   {"fem.refinements=0", "fem.mesh_size_factor=" + std::to_string(l.element_size)},
+                   "fem-slope-level" + std::to_string(level))
+          .record;
   const auto& f = r["strength reduction"];
   l.cells = r["cells"].get<std::size_t>();
   l.dofs = r["displacement dofs"].get<std::size_t>();
