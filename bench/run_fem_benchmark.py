@@ -54,7 +54,9 @@ def run(binary, ranks, factor, refinements, out):
         "cells": r["cells"], "displacement_dofs": r["displacement dofs"],
         "head_dofs": s["head dofs"], "cg_iterations": r["cg iterations"],
         "seepage_iterations": s["iterations"], "newton_steps": s["newton steps"],
-        "wall_geostatic_s": r["wall time solve [s]"], "wall_seepage_s": seepage,
+        "wall_geostatic_s": r["wall time solve [s]"],
+        "wall_geostatic_amg_s": r["wall time geostatic parts [s]"]["amg"],
+        "wall_geostatic_cg_s": r["wall time geostatic parts [s]"]["cg"], "wall_seepage_s": seepage,
         "wall_mesh_s": r["wall time mesh [s]"], "wall_output_s": r["wall time output [s]"],
         "wall_process_s": wall,
     }
@@ -72,6 +74,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--binary", default=os.path.join(REPO, "build", "pipelines", "geohazard"))
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--repeat", type=int, default=3,
+                   help="runs of each size; the shortest wall time of each part is kept")
     a = p.parse_args()
     levels = LEVELS[:2] if a.quick else LEVELS
     ranks_list = [1] if a.quick else [1, 2]
@@ -81,6 +85,12 @@ def main():
             for factor, ref in levels:
                 out = os.path.join(tmp, "np%d-f%g-r%d" % (ranks, factor, ref))
                 row = run(a.binary, ranks, factor, ref, out)
+                # Other load on the machine only lengthens a run: keep the shortest of each part.
+                for _ in range(1, a.repeat):
+                    again = run(a.binary, ranks, factor, ref, out)
+                    for key in row:
+                        if key.startswith("wall_"):
+                            row[key] = min(row[key], again[key])
                 rows.append(row)
                 print("ranks %d: %d cells, %d + %d DoFs, geostatic %.2f s, seepage %.2f s (%d "
                       "iterations)" % (ranks, row["cells"], row["displacement_dofs"],
@@ -100,7 +110,8 @@ def main():
              "AMG) and steady saturated-unsaturated seepage with Q1 head (heads -1 m and -3 m at "
              "the sides; Picard then Newton, CG / GMRES + AMG). One OpenMP thread per MPI rank. "
              "Wall times from run.json: geostatic = the solve of the gravity loading, seepage = "
-             "the whole nonlinear seepage solve.", "",
+             "the whole nonlinear seepage solve; the shortest of %d runs of each size." % a.repeat,
+             "",
              "| ranks | cells | displacement DoFs | head DoFs | CG it. | geostatic [s] | "
              "us/DoF | seepage it. | seepage [s] | us/DoF |",
              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
@@ -113,9 +124,12 @@ def main():
     lines += ["", "Log-log slope of wall time against DoFs (target <= 1.1):", ""]
     for ranks in ranks_list:
         sel = [r for r in rows if r["ranks"] == ranks]
-        lines.append("- %d rank%s: geostatic %.3f, seepage %.3f" % (
-            ranks, "" if ranks == 1 else "s", slope(sel, "displacement_dofs", "wall_geostatic_s"),
-            slope(sel, "head_dofs", "wall_seepage_s")))
+        lines.append("- %d rank%s: geostatic %.3f (of it: AMG set-up %.3f, CG %.3f), seepage %.3f"
+                     % (ranks, "" if ranks == 1 else "s",
+                        slope(sel, "displacement_dofs", "wall_geostatic_s"),
+                        slope(sel, "displacement_dofs", "wall_geostatic_amg_s"),
+                        slope(sel, "displacement_dofs", "wall_geostatic_cg_s"),
+                        slope(sel, "head_dofs", "wall_seepage_s")))
     lines += ["", END]
     text = open(DOC).read() if os.path.exists(DOC) else ""
     block = "\n".join(lines)

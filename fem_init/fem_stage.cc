@@ -226,6 +226,12 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   r["cells"] = s.n_cells;
   r["displacement dofs"] = s.n_dofs;
   r["cg iterations"] = s.cg_iterations;
+  if (!s.plastic && s.cg_seconds > 0)
+    r["wall time geostatic parts [s]"] = {{"setup", s.setup_seconds},
+                                          {"assembly", s.assembly_seconds},
+                                          {"amg", s.amg_seconds},
+                                          {"cg", s.cg_seconds},
+                                          {"stresses", s.stress_seconds}};
   if (s.plastic) {
     nlohmann::ordered_json pl;
     pl["load increments"] = s.load_increments;

@@ -16,6 +16,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -49,8 +50,16 @@ const MaterialProperties& Geostatic::material(unsigned id) const {
   return it->second;
 }
 
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
 void Geostatic::run() {
+  auto t0 = std::chrono::steady_clock::now();
   setup_system();
+  summary_.setup_seconds = seconds_since(t0);
   const std::size_t n_q = quadrature_.size() * tria_.n_active_cells();
   if (pore_pressure_.empty()) pore_pressure_.assign(n_q, 0.0);
   stress_.assign(n_q, {0, 0, 0, 0});
@@ -59,9 +68,13 @@ void Geostatic::run() {
   } else if (settings_.any_plastic()) {
     plastic_loading();
   } else {
+    t0 = std::chrono::steady_clock::now();
     assemble_system();
+    summary_.assembly_seconds = seconds_since(t0);
     solve();
+    t0 = std::chrono::steady_clock::now();
     compute_stresses();
+    summary_.stress_seconds = seconds_since(t0);
   }
   summarise();
 }
@@ -206,6 +219,7 @@ void Geostatic::solve() {
   TrilinosWrappers::MPI::Vector solution(owned_, comm_);
   const double rhs_norm = system_rhs_.l2_norm();
   if (rhs_norm > 0) {
+    auto t0 = std::chrono::steady_clock::now();
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     std::vector<std::vector<bool>> modes;
     DoFTools::extract_constant_modes(dof_handler_, ComponentMask(2, true), modes);
@@ -248,6 +262,8 @@ void Geostatic::solve() {
     ml.set("null space: vectors", null_space.data());
     TrilinosWrappers::PreconditionAMG amg;
     amg.initialize(system_matrix_, ml);
+    summary_.amg_seconds = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
     SolverControl control(std::max<unsigned>(1000, 4 * owned_.size()),
                           settings_.solver_tolerance * rhs_norm);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
@@ -261,6 +277,7 @@ void Geostatic::solve() {
       throw core::NumericalError(s.str());
     }
     summary_.cg_iterations = control.last_step();
+    summary_.cg_seconds = seconds_since(t0);
   }
   constraints_.distribute(solution);
   summary_.max_displacement = solution.linfty_norm();

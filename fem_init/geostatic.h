@@ -31,6 +31,10 @@ struct GeostaticSummary {
   std::array<double, 4> stress_integral{};  ///< integral of sigma'_xx, yy, zz, xy [Pa m^2]
   double pore_pressure_integral = 0;        ///< integral of p [Pa m^2]
   unsigned cg_iterations = 0;
+  /// Wall times of the elastic solve [s]: set-up (dofs, constraints, sparsity), assembly, AMG
+  /// set-up, CG, stresses.
+  double setup_seconds = 0, assembly_seconds = 0, amg_seconds = 0, cg_seconds = 0,
+         stress_seconds = 0;
   bool plastic = false;             ///< elasto-plastic gravity loading (Newton)
   unsigned load_increments = 0;     ///< converged load increments (plastic)
   unsigned newton_iterations = 0;   ///< all increments (plastic)
