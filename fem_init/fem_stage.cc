@@ -258,8 +258,11 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
     const SeepageSummary& q = m.seepage->summary();
     nlohmann::ordered_json sp;
     sp["head dofs"] = q.n_dofs;
-    sp["method"] = q.newton ? "newton" : "picard";
+    sp["method"] = m.settings.seepage.method == SeepageMethod::transient ? "transient"
+                   : q.newton                                            ? "newton"
+                                                                         : "picard";
     sp["iterations"] = q.iterations;
+    sp["pseudo-time steps"] = q.time_steps;
     if (q.newton) {
       sp["newton steps"] = q.newton_steps;
       sp["line search halvings"] = q.line_search_cuts;

@@ -42,9 +42,83 @@ const MaterialProperties& Seepage::material(unsigned id) const { return material
 
 void Seepage::run() {
   setup_system();
-  summary_.newton = settings_.seepage.method == SeepageMethod::newton;
-  iterate(summary_.newton);
+  summary_.newton = settings_.seepage.method != SeepageMethod::picard;
+  const unsigned budget = static_cast<unsigned>(settings_.seepage.max_iterations);
+  const double tol = settings_.seepage.tolerance;
+  const bool direct = settings_.seepage.method != SeepageMethod::transient;
+  if (!direct || !iterate(summary_.newton, budget, tol)) {
+    // Rain on dry soil and strong conductivity contrasts defeat the steady iterations: Picard
+    // swings between a dry and a wet body. The steady state is then reached as the end of the
+    // transient flow from a hydrostatic start (march_to_steady), and finished by the steady
+    // Newton iterations.
+    if (direct)
+      core::Log::info("seepage: the steady iterations did not converge in " +
+                      std::to_string(budget) + "; marching the transient flow to the steady state");
+    saturated_start();
+    if (!march_to_steady(budget) || !iterate(true, budget, tol, true)) {
+      std::ostringstream s;
+      s << "seepage: neither the steady iterations nor the transient march converged ("
+        << summary_.iterations << " iterations, " << summary_.time_steps
+        << " pseudo-time steps, last head change " << summary_.last_change
+        << " of the head range, target " << tol << "); raise fem.seepage.max_iterations";
+      throw core::NumericalError(s.str());
+    }
+  }
   compute_inflow();
+}
+
+bool Seepage::march_to_steady(unsigned max_steps) {
+  // Backward-Euler steps of the transient Richards equation in mixed form with a lumped
+  // storage, S(psi) dh/dt + c_min: mass-conservative and monotone (Celia et al. 1990), each
+  // solved by Newton. The step grows when Newton converges quickly, is cut on failure, and the
+  // march ends when a step of at least 1e3 times the starting one changes the head by less
+  // than 1e-6 of the range.
+  constexpr double dt0 = 1e3;        // [s]
+  constexpr double step_tol = 1e-7;  // Newton stop within a step: head change / range
+  constexpr unsigned max_newton = 10;
+  double dt = dt0;
+  TrilinosWrappers::MPI::Vector start(owned_, comm_), change(owned_, comm_);
+  for (unsigned step = 0; step < max_steps; ++step) {
+    make_constraints();
+    start = head_;
+    constraints_.distribute(start);
+    head_ = start;
+    head_old_ = start;
+    pseudo_dt_ = dt;
+    unsigned k = 0;
+    bool ok = false;
+    for (; k < max_newton; ++k) {
+      double dh = 0;
+      if (!newton_step(dh)) break;
+      ++summary_.iterations;
+      if (dh < step_tol) {
+        ok = true;
+        break;
+      }
+    }
+    pseudo_dt_ = 0;
+    if (!ok) {
+      head_ = start;
+      dt *= 0.25;
+      core::Log::detail("seepage pseudo-time step " + std::to_string(step + 1) + ": cut to " +
+                        std::to_string(dt) + " s");
+      if (dt < 1e-6 * dt0) return false;
+      continue;
+    }
+    ++summary_.time_steps;
+    update_seepage_faces(head_);
+    change = head_;
+    change -= start;
+    const double dh = change.linfty_norm() / head_range_;
+    summary_.last_change = dh;
+    core::Log::detail("seepage pseudo-time step " + std::to_string(step + 1) + ": dt " +
+                      std::to_string(dt) + " s, " + std::to_string(k + 1) +
+                      " Newton iterations, head change / range " + std::to_string(dh));
+    if (dh < 1e-6 && dt >= 1e3 * dt0) return true;
+    if (k < 4) dt *= 4;
+    else if (k < 7) dt *= 2;
+  }
+  return false;
 }
 
 double Seepage::picard_step(double omega) {
@@ -94,14 +168,12 @@ bool Seepage::newton_step(double& change) {
   return false;
 }
 
-void Seepage::iterate(bool newton) {
+bool Seepage::iterate(bool newton, unsigned max_it, double tol, bool start_near) {
   // Newton's basin for the steep k_rel of a phreatic surface is small: Picard steps bring the
   // head near the solution (and settle the seepage faces), then Newton converges in a few
   // steps; a Newton step that fails (no descent, or a singular Jacobian) falls back to Picard.
   constexpr double newton_switch = 1e-3;  // head change / range below which Newton takes over
-  const double tol = settings_.seepage.tolerance;
-  const unsigned max_it = static_cast<unsigned>(settings_.seepage.max_iterations);
-  bool converged = false, near = false;
+  bool converged = false, near = start_near;
   // Picard under-relaxation: halved when a step does not shrink the change (an oscillation
   // between the wet and dry sides of a steep k_rel), regrown towards fem.seepage.relaxation.
   double omega = settings_.seepage.relaxation, previous = 1e300;
@@ -133,14 +205,8 @@ void Seepage::iterate(bool newton) {
       break;
     }
   }
-  summary_.iterations = it;
-  if (!converged) {
-    std::ostringstream s;
-    s << "seepage: the iterations did not converge in " << it << " iterations (last head change "
-      << summary_.last_change << " of the head range, target " << tol << "); raise "
-      << "fem.seepage.max_iterations or lower fem.seepage.relaxation";
-    throw core::NumericalError(s.str());
-  }
+  summary_.iterations += it;
+  return converged;
 }
 
 void Seepage::setup_system() {
@@ -148,6 +214,7 @@ void Seepage::setup_system() {
   owned_ = dof_handler_.locally_owned_dofs();
   DoFTools::extract_locally_relevant_dofs(dof_handler_, relevant_);
   head_.reinit(owned_, relevant_, comm_);
+  head_old_.reinit(owned_, relevant_, comm_);
   system_rhs_.reinit(owned_, comm_);
   residual_.reinit(owned_, comm_);
   summary_.n_dofs = dof_handler_.n_dofs();
@@ -174,15 +241,23 @@ void Seepage::setup_system() {
     }
   }
 
-  // Fully saturated start at the highest prescribed head.
-  TrilinosWrappers::MPI::Vector start(owned_, comm_);
-  start = h_max;
-  head_ = start;
+  saturated_start();
 
   DynamicSparsityPattern dsp(relevant_);
   DoFTools::make_sparsity_pattern(dof_handler_, dsp);
   SparsityTools::distribute_sparsity_pattern(dsp, owned_, comm_, relevant_);
   system_matrix_.reinit(owned_, owned_, dsp, comm_);
+}
+
+void Seepage::saturated_start() {
+  // Saturated at the highest prescribed head (hydrostatic above it): seepage faces wet below it.
+  double h_max = -1e300;
+  for (const auto& [id, b] : boundaries_)
+    if (b.type == Type::head) h_max = std::max(h_max, b.value);
+  TrilinosWrappers::MPI::Vector start(owned_, comm_);
+  start = h_max;
+  head_ = start;
+  for (auto& [dof, node] : face_nodes_) node.second = node.first < h_max;
 }
 
 void Seepage::make_constraints() {
@@ -219,6 +294,7 @@ double Seepage::assemble_newton(bool with_matrix) {
   std::vector<types::global_dof_index> dofs(n_dofs);
   std::vector<double> h(n_q);
   std::vector<Tensor<1, 2>> grad_h(n_q);
+  Vector<double> node_h(n_dofs), node_h_old(n_dofs);
   if (with_matrix) system_matrix_ = 0;
   system_rhs_ = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
@@ -252,6 +328,7 @@ double Seepage::assemble_newton(bool with_matrix) {
       }
     }
     add_inflow(cell, ffv, cell_rhs);
+    if (pseudo_dt_ > 0) add_storage(cell, fv, m, node_h, node_h_old, cell_matrix, cell_rhs);
     cell->get_dof_indices(dofs);
     if (with_matrix)
       zero_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs, system_matrix_,
@@ -262,6 +339,26 @@ double Seepage::assemble_newton(bool with_matrix) {
   if (with_matrix) system_matrix_.compress(VectorOperation::add);
   system_rhs_.compress(VectorOperation::add);
   return system_rhs_.l2_norm();
+}
+
+void Seepage::add_storage(const DoFHandler<2>::active_cell_iterator& cell,
+                          const FEValues<2>& fv, const MaterialProperties& m,
+                          Vector<double>& h, Vector<double>& h_old,
+                          FullMatrix<double>& cell_matrix, Vector<double>& cell_rhs) const {
+  // Lumped storage of a backward-Euler step: w_i [S(psi_i) - S(psi_i^old) + c_min (h_i -
+  // h_i^old)] / dt with w_i the integral of the shape function i over the cell and psi_i the
+  // nodal pressure head (Q1: the dofs are the vertices).
+  constexpr double c_min = 1e-4;  // [1/m], a specific storage: keeps the saturated rows
+  cell->get_dof_values(head_, h);
+  cell->get_dof_values(head_old_, h_old);
+  for (unsigned i = 0; i < h.size(); ++i) {
+    double w = 0;
+    for (unsigned q = 0; q < fv.n_quadrature_points; ++q) w += fv.shape_value(i, q) * fv.JxW(q);
+    const double y = cell->vertex(i)[1], psi = h(i) - y, psi_old = h_old(i) - y;
+    cell_rhs(i) -= w * (m.retention.saturation(psi) - m.retention.saturation(psi_old) +
+                        c_min * (h(i) - h_old(i))) / pseudo_dt_;
+    cell_matrix(i, i) += w * (m.retention.capacity(psi) + c_min) / pseudo_dt_;
+  }
 }
 
 void Seepage::add_inflow(const DoFHandler<2>::active_cell_iterator& cell, FEFaceValues<2>& ffv,

@@ -35,7 +35,8 @@ namespace geohazard::fem_init {
 /// Results of the seepage solve, summed over all MPI ranks.
 struct SeepageSummary {
   bool newton = true;       ///< Newton's method, else Picard
-  unsigned iterations = 0;  ///< nonlinear iterations
+  unsigned iterations = 0;  ///< nonlinear iterations (steady and within pseudo-time steps)
+  unsigned time_steps = 0;  ///< pseudo-time steps of the transient march (0: not needed)
   unsigned newton_steps = 0;      ///< iterations that took a Newton step (the rest: Picard)
   unsigned line_search_cuts = 0;  ///< halvings of Newton steps, all iterations
   double last_change = 0;  ///< max |dh| of the last iteration / head range [-]
@@ -76,8 +77,20 @@ class Seepage {
 
  private:
   void setup_system();
-  /// The nonlinear loop: Picard steps, and Newton steps near the solution if newton.
-  void iterate(bool newton);
+  /// The nonlinear loop: Picard steps, and Newton steps near the solution if newton (from the
+  /// start if start_near), at most max_it of them, until the head change falls below tol of
+  /// the head range with the seepage faces settled; false if it does not.
+  bool iterate(bool newton, unsigned max_it, double tol, bool start_near = false);
+  /// Transient flow from head_ in growing backward-Euler steps (Newton) until the head no
+  /// longer changes; false if it does not settle in max_steps steps.
+  bool march_to_steady(unsigned max_steps);
+  /// head_ of a body saturated at the highest prescribed head, seepage faces wet below it.
+  void saturated_start();
+  /// The storage term of a pseudo-time step (pseudo_dt_ > 0) into the cell's Newton system.
+  void add_storage(const dealii::DoFHandler<2>::active_cell_iterator& cell,
+                   const dealii::FEValues<2>& fv, const MaterialProperties& m,
+                   dealii::Vector<double>& h, dealii::Vector<double>& h_old,
+                   dealii::FullMatrix<double>& cell_matrix, dealii::Vector<double>& cell_rhs) const;
   /// One Picard step from head_, under-relaxed by omega; returns max |dh| / head range.
   double picard_step(double omega);
   /// One Newton step with line search from head_; false (head_ unchanged) if it fails.
@@ -125,6 +138,9 @@ class Seepage {
   /// Seepage-face dofs (locally relevant) with their elevation y [m] and wet flag.
   std::map<dealii::types::global_dof_index, std::pair<double, bool>> face_nodes_;
   double head_range_ = 1;
+  /// Pseudo-time step [s] of the transient march (0: steady) and the head at its start.
+  double pseudo_dt_ = 0;
+  dealii::TrilinosWrappers::MPI::Vector head_old_;
   SeepageSummary summary_;
 };
 

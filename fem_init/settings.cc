@@ -40,9 +40,11 @@ void declare_parameters(core::ParameterSchema& s) {
              "hydraulic condition of each physical curve: 'name: head H; name: flux q; name: "
              "seepage; ...' with total head H [m], inflow q [m/s] (rainfall > 0), seepage face "
              "(outflow at zero pressure where the water reaches it); unnamed curves: no flow");
-  s.add_selection("fem.seepage", "method", "newton", "newton|picard",
+  s.add_selection("fem.seepage", "method", "newton", "newton|picard|transient",
                   "iteration of the steady Richards equation: Newton with line search, or "
-                  "under-relaxed Picard");
+                  "under-relaxed Picard (both fall back to the transient march when they do "
+                  "not converge), or the transient march from a hydrostatic start at once "
+                  "(rain on dry soil)");
   s.add_real("fem.seepage", "tolerance", 1e-8, 1e-14, 1e-2, "-",
              "stop of the iterations: max head change / head range");
   s.add_integer("fem.seepage", "max_iterations", 200, 1, 100000, "Newton or Picard iterations at most");
@@ -290,8 +292,10 @@ FemSettings read_settings(const core::Parameters& prm) {
   s.seepage.tolerance = prm.real("fem.seepage.tolerance");
   s.seepage.max_iterations = static_cast<int>(prm.integer("fem.seepage.max_iterations"));
   s.seepage.relaxation = prm.real("fem.seepage.relaxation");
-  s.seepage.method = prm.text("fem.seepage.method") == "picard" ? SeepageMethod::picard
-                                                                : SeepageMethod::newton;
+  const std::string method = prm.text("fem.seepage.method");
+  s.seepage.method = method == "picard"      ? SeepageMethod::picard
+                     : method == "transient" ? SeepageMethod::transient
+                                             : SeepageMethod::newton;
   s.plasticity.load_steps = static_cast<int>(prm.integer("fem.plasticity.load_steps"));
   s.plasticity.tolerance = prm.real("fem.plasticity.tolerance");
   s.plasticity.max_iterations = static_cast<int>(prm.integer("fem.plasticity.max_iterations"));

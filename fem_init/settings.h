@@ -69,8 +69,9 @@ struct HydraulicBoundary {
 
 /// Iteration of the nonlinear steady Richards equation.
 enum class SeepageMethod {
-  newton,  ///< Newton's method with the exact Jacobian and a backtracking line search
-  picard   ///< Picard (fixed-point) iterations with under-relaxation
+  newton,    ///< Newton's method with the exact Jacobian and a backtracking line search
+  picard,    ///< Picard (fixed-point) iterations with under-relaxation
+  transient  ///< the steady state as the end of transient flow (Seepage::march_to_steady)
 };
 
 struct SeepageSettings {

@@ -27,6 +27,14 @@ double one_minus_se_root(double g_a, double g_n, double psi) {
 double mualem(double t, double m) { return 1.0 - std::pow(t, m); }
 }  // namespace
 
+double Retention::capacity(double psi) const {
+  if (psi >= 0) return 0.0;
+  const double range = s_sat - s_res;
+  if (law == RetentionLaw::gardner) return range * g_a * std::exp(g_a * psi);
+  const double m = (g_n - 1.0) / g_n, a = g_a * -psi;
+  return range * m * g_n * g_a * std::pow(a, g_n - 1.0) * std::pow(1.0 + std::pow(a, g_n), -m - 1.0);
+}
+
 double Retention::relative_conductivity(double psi) const {
   if (psi >= 0) return 1.0;
   const double se = effective_saturation(psi);

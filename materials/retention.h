@@ -35,6 +35,8 @@ struct Retention {
   /// d k_rel / d psi [1/m] (0 where k_rel is held at k_rel_min, and for psi >= 0). For van
   /// Genuchten with g_n < 2 it grows without bound as psi -> 0-.
   double relative_conductivity_derivative(double psi) const;
+  /// Specific moisture capacity dS / dpsi [1/m] (>= 0; 0 for psi >= 0).
+  double capacity(double psi) const;
 };
 
 }  // namespace geohazard::materials

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fem_test_support.h"
+#include "materials/retention.h"
 
 using namespace geohazard;
 
@@ -76,4 +77,61 @@ TEST(FemSeepage, GardnerColumnFollowsTheClosedForm) {
   EXPECT_LT(error, 0.01 * 2.3025);
   // Steady: what rains in at the top leaves through the water table.
   EXPECT_NEAR(record["seepage"]["inflow base [m^2/s]"].get<double>(), -1e-6, 1e-12);
+}
+
+namespace {
+/// Steady vertical infiltration q [m/s] above a water table at z = 0: dpsi/dz = q / k(psi) - 1
+/// with psi(0) = 0, by fourth-order Runge-Kutta in steps of 1e-3 m (a converged reference: the
+/// step is 250 times finer than the mesh and the error of RK4 falls as its fourth power).
+double infiltration_psi(const materials::Retention& r, double k_s, double q, double z) {
+  const auto f = [&](double psi) { return q / (k_s * r.relative_conductivity(psi)) - 1.0; };
+  const int n = static_cast<int>(std::ceil(z / 1e-3));
+  const double dz = z / std::max(n, 1);
+  double psi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double a = f(psi), b = f(psi + 0.5 * dz * a), c = f(psi + 0.5 * dz * b),
+                 d = f(psi + dz * c);
+    psi += dz * (a + 2 * b + 2 * c + d) / 6;
+  }
+  return psi;
+}
+}  // namespace
+
+TEST(FemSeepage, TransientMarchReachesTheSteadyInfiltrationProfile) {
+  // Rain of 2e-8 m/s on a 10 m van Genuchten column (g_a = 2 1/m, g_n = 2, k_s = 1e-5 m/s)
+  // with the water table at its base: the suction grows upwards to psi_r, where k_rel(psi_r)
+  // = q / k_s = 2e-3 carries the rain at unit gradient. fem.seepage.method = transient reaches
+  // it as the end of the transient wetting from a hydrostatic start; Newton from a saturated
+  // start must find the same head.
+  const std::vector<std::string> set = {
+      "fem.materials=soil: rho = 2000, E = 3e7, nu = 0.3, k_h = 1e-5, k_v = 1e-5, g_a = 2, "
+      "g_n = 2, g_l = 0.5",
+      "fem.seepage.boundaries=base: head 0; top: flux 2e-8"};
+  materials::Retention r;
+  r.g_a = 2;
+  r.g_n = 2;
+  r.g_l = 0.5;
+  const double psi_top = infiltration_psi(r, 1e-5, 2e-8, 10.0);
+  std::map<std::string, std::vector<double>> heads;
+  for (const std::string method : {"transient", "newton"}) {
+    auto with = set;
+    with.push_back("fem.seepage.method=" + method);
+    pipelines::Scene scene(testing_support::scenes_dir() + "/gardner-column.prm", with);
+    const auto record =
+        scene.fem_stage()->run(testing_support::scratch_dir("fem_seepage_test", "vg-" + method));
+    const auto& s = record["seepage"];
+    EXPECT_NEAR(s["inflow base [m^2/s]"].get<double>(), -2e-8, 1e-6 * 2e-8);  // mass balance
+    if (method == "transient") EXPECT_GT(s["pseudo-time steps"].get<int>(), 0);
+    heads[method] = scene.fem_stage()->nodal_heads();
+  }
+  double error = 0, difference = 0;
+  const auto& h = heads["transient"];
+  ASSERT_EQ(h.size(), heads["newton"].size());
+  for (std::size_t i = 0; i + 2 < h.size(); i += 3) {
+    const double z = h[i + 1], psi = h[i + 2] - z;
+    error = std::max(error, std::abs(psi - infiltration_psi(r, 1e-5, 2e-8, z)));
+    difference = std::max(difference, std::abs(h[i + 2] - heads["newton"][i + 2]));
+  }
+  EXPECT_LT(error, 0.01 * std::abs(psi_top)) << "psi at the top " << psi_top;
+  EXPECT_LT(difference, 1e-6 * 10.0);  // both stop at 1e-8 of the head range
 }

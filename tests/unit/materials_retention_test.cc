@@ -59,3 +59,29 @@ TEST(Retention, ConductivityDerivativeMatchesCentralDifferences) {
     }
   }
 }
+
+TEST(Retention, CapacityMatchesCentralDifferences) {
+  for (const RetentionLaw law : {RetentionLaw::van_genuchten, RetentionLaw::gardner}) {
+    for (const double g_n : {1.5, 2.0, 3.5}) {
+      Retention r;
+      r.law = law;
+      r.g_a = 1.7;
+      r.g_n = g_n;
+      r.s_res = 0.1;
+      r.s_sat = 0.95;
+      for (const double psi : {-0.01, -0.1, -0.5, -1.0, -3.0}) {
+        // Richardson-extrapolated central differences with d = 1e-3 |psi|: truncation of order
+        // d^4 (1e-12 relative) and round-off 1e-16 / (d S') (1e-7 relative even at psi = -0.01,
+        // where S is within 1e-6 of 1), both below the 1e-6 asserted.
+        const auto central = [&](double d) {
+          return (r.saturation(psi + d) - r.saturation(psi - d)) / (2 * d);
+        };
+        const double d = 1e-3 * std::abs(psi);
+        const double fd = (4 * central(0.5 * d) - central(d)) / 3;
+        EXPECT_NEAR(r.capacity(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
+            << "law " << static_cast<int>(law) << " g_n " << g_n << " psi " << psi;
+      }
+      EXPECT_EQ(r.capacity(0.5), 0.0);  // saturated
+    }
+  }
+}
