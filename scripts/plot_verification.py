@@ -12,6 +12,7 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
   hydrostatic.csv                    -> hydrostatic-error.png (error against wall time)
   bui-collapse-profile.csv           -> bui-collapse-profile.png (final free surface per dp)
   vertical-cut.csv                   -> vertical-cut.png (crest displacement at 0.8, 1.2 H_c)
+  k0-column-profile.csv              -> k0-column-profile.png (stress errors against depth)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -47,11 +48,13 @@ SETUP_NAMES = {0: "Martin & Moyce (1952)", 1: "Koshizuka & Oka (1996)"}
 KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.csv",
                 "dam-break-residual.csv",
                 "hydrostatic.csv", "fem-slope.csv", "bui-collapse-profile.csv",
-                "fem-charny.csv", "fem-kozeny.csv"}
+                "fem-charny.csv", "fem-kozeny.csv", "k0-column-profile.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
 VERTICAL_CUT_STANDS, VERTICAL_CUT_FAILS = 0.05, 0.10
+# K0 column (pipelines/verify/k0_column.cc): 2 % below the top three particle layers.
+K0_TARGET, K0_TOP_LAYERS = 0.02, 3
 # Errors this large are the C++ drivers' stand-in for "undefined" (NaN front, failed run).
 UNDEFINED_ERROR = 1e100
 
@@ -433,6 +436,35 @@ def plot_vertical_cut(directory):
     save(fig, directory, "vertical-cut.png")
 
 
+def plot_k0_profile(directory):
+    t = read(directory, "k0-column-profile.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/k0_column.cc): level, dp, depth / dp, sigma_h error at the walls
+    # and between, sigma_v error at the walls and between.
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True)
+    for ax, k_wall, name in ((axes[0], 3, "sigma_h"), (axes[1], 5, "sigma_v")):
+        for level in np.unique(t.col(0)):
+            rows = t.col(0) == level
+            depth = t.col(2)[rows]
+            label = "dp = " + dp_label(t.col(1)[rows][0])
+            line, = ax.plot(t.col(k_wall + 1)[rows], depth, "-", lw=1, label=label + ", between")
+            ax.plot(t.col(k_wall)[rows], depth, "--", lw=1, color=line.get_color(),
+                    label=label + ", next to the walls")
+        ax.axvline(K0_TARGET, color="r", ls=":", lw=1, label="target 2 %")
+        ax.axhspan(0, K0_TOP_LAYERS, color="0.9", label="top three layers (excluded)")
+        ax.set_xscale("log")
+        ax.set_xlim(1e-4, 1)
+        ax.xaxis.set_major_formatter(ticker.FuncFormatter(percent))
+        ax.set_xlabel("largest |relative error| of " + name + " in the layer")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylim(30, 0)
+    axes[0].set_ylabel("depth / dp")
+    axes[1].legend(fontsize=7, loc="lower left")
+    fig.suptitle("K0 column at rest: stress errors against depth (upper 30 layers)")
+    save(fig, directory, "k0-column-profile.png")
+
+
 def plot_generic(directory, path):
     try:
         t = Table(path)
@@ -475,6 +507,7 @@ def main(argv):
     plot_fem_seepage(directory)
     plot_bui_profile(directory)
     plot_vertical_cut(directory)
+    plot_k0_profile(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

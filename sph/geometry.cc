@@ -172,4 +172,17 @@ void fill_wall_normals(const TankGeometry& g, ParticleSet& ps) {
   }
 }
 
+void fill_wall_images(const TankGeometry& g, ParticleSet& ps) {
+  const int dim = g.dim;
+  const double* x = ps.data(Field::position);
+  double* image = ps.data(Field::wall_image);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::wall) continue;
+    for (int d = 0; d < dim; ++d) {
+      const double xd = x[dim * i + d], lo = g.tank.lower[d], hi = g.tank.upper[d];
+      image[dim * i + d] = xd < lo ? 2 * lo - xd : xd > hi ? 2 * hi - xd : xd;
+    }
+  }
+}
+
 }  // namespace geohazard::sph

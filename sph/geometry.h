@@ -47,4 +47,9 @@ double fill_particles(const TankGeometry& geometry, double dp, double rho0, doub
 /// non-zero components, one per face).
 void fill_wall_normals(const TankGeometry& geometry, ParticleSet& particles);
 
+/// Writes Field::wall_image of every wall particle: its mirror image in the tank faces it lies
+/// behind (x_d -> 2 f_d - x_d on each such face f_d), a point inside the tank. On the initial
+/// lattice the image of a wall particle is a fluid lattice point.
+void fill_wall_images(const TankGeometry& geometry, ParticleSet& particles);
+
 }  // namespace geohazard::sph

@@ -5,6 +5,10 @@
 /// particle only its fluid neighbours, in cell-range order, so sums over a list run in the same
 /// order whatever the thread count. Particles are processed in fixed chunks, each filling its
 /// own index buffer: no atomics, and the result does not depend on the schedule.
+///
+/// When the particles carry Field::wall_image, each wall particle also gets an image list: the
+/// fluid particles within the same radius of its mirror image in the wall faces, from which a
+/// module interpolates the state the wall particle mirrors (soil free-slip walls).
 
 #include <cstdint>
 #include <vector>
@@ -19,21 +23,38 @@ class NeighbourList {
   /// Builds the lists for the active particles within radius [m].
   void build(const ParticleSet& particles, const CellGrid& grid, double radius);
 
-  const std::uint32_t* begin(std::size_t i) const {
-    return chunks_[i >> chunk_shift].data() + first_[i];
-  }
-  const std::uint32_t* end(std::size_t i) const { return begin(i) + count_[i]; }
-  std::size_t size(std::size_t i) const { return count_[i]; }
-  /// Total number of stored neighbour entries.
+  const std::uint32_t* begin(std::size_t i) const { return own_.begin(i); }
+  const std::uint32_t* end(std::size_t i) const { return own_.end(i); }
+  std::size_t size(std::size_t i) const { return own_.count[i]; }
+  /// Fluid particles around the image point of wall particle i (empty for other particles and
+  /// when the particles carry no Field::wall_image).
+  const std::uint32_t* image_begin(std::size_t i) const { return images_.begin(i); }
+  const std::uint32_t* image_end(std::size_t i) const { return images_.end(i); }
+  /// Total number of entries of the own lists (image lists not counted).
   std::size_t n_entries() const;
   /// Bytes held by the lists.
   std::size_t bytes() const;
 
  private:
   static constexpr int chunk_shift = 10;  ///< 1024 particles per chunk
-  std::vector<std::vector<std::uint32_t>> chunks_;
-  std::vector<std::uint32_t> first_;
-  std::vector<std::uint16_t> count_;
+  struct Lists {
+    std::vector<std::vector<std::uint32_t>> chunks;
+    std::vector<std::uint32_t> first;
+    std::vector<std::uint16_t> count;
+    const std::uint32_t* begin(std::size_t i) const {
+      return chunks[i >> chunk_shift].data() + first[i];
+    }
+    const std::uint32_t* end(std::size_t i) const { return begin(i) + count[i]; }
+    std::size_t n_entries() const;
+    std::size_t bytes() const;
+  };
+  /// Fills lists for the active particles: centre(i) gives the query point of particle i
+  /// (nullptr: an empty list), ranges(i, point, f) calls f(begin, end) on the cell ranges to
+  /// search.
+  template <class Centre, class Ranges>
+  void fill(Lists& lists, const ParticleSet& particles, double radius, Centre centre,
+            Ranges ranges);
+  Lists own_, images_;
 };
 
 }  // namespace geohazard::sph

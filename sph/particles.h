@@ -20,7 +20,9 @@ enum class Field : int {
   pressure,       ///< p [Pa]
   acceleration,   ///< dv/dt [m/s2], rate of the last force evaluation
   density_rate,   ///< drho/dt [kg/m3/s], rate of the last configuration pass
-  wall_velocity,  ///< extrapolated fluid velocity mirrored at a no-slip wall [m/s]
+  wall_velocity,  ///< velocity a wall particle lends its fluid neighbours (no-slip water walls:
+                  ///< the extrapolated fluid velocity mirrored; free-slip soil walls: the
+                  ///< soil velocity at the wall image, reflected) [m/s]
   stress,         ///< effective stress sigma' [Pa], tension positive, 6 components
   plastic_strain, ///< accumulated deviatoric plastic strain eps_p [-]
   volumetric_plastic_strain,  ///< accumulated volumetric plastic strain eps_p,v [-]
@@ -28,6 +30,7 @@ enum class Field : int {
   kernel_correction,  ///< kernel-gradient correction matrix L_i [-], 9 components row-major
   artificial_stress,  ///< artificial stress R_i [m2/s2] (Gray et al. 2001), 6 components
   wall_normal,    ///< inward normals of the tank faces a wall particle lies behind, summed [-]
+  wall_image,     ///< mirror image of a wall particle in the tank faces it lies behind [m]
   count
 };
 

@@ -103,9 +103,11 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "kernel-gradient correction L_i (Bonet & Lok 1999) in the velocity gradient and, "
              "symmetrised, in the momentum equation");
   s.add_selection(section, "wall_condition", "no_slip", "free_slip|no_slip|friction",
-                  "soil-wall condition: free_slip (no tangential wall force), no_slip (walls at "
-                  "rest in the velocity gradient), friction (Coulomb: tangential traction <= "
-                  "tan(delta) times the normal one)");
+                  "soil-wall condition: free_slip (a plane of symmetry: the wall particles lend "
+                  "the soil velocity at their mirror images with the normal part reversed, and "
+                  "no tangential wall force), no_slip (walls at rest in the velocity gradient), "
+                  "friction (free_slip plus Coulomb friction: tangential traction <= tan(delta) "
+                  "times the normal one)");
   s.add_real(section, "wall_friction_angle", 20, 0, 89, "deg",
              "basal friction angle delta of wall_condition = friction");
   s.add_selection(section, "initial_stress", "k0", "k0|zero|file",
@@ -184,6 +186,10 @@ std::vector<Field> SoilModule::fields() const {
                        Field::velocity_gradient, Field::wall_normal};
   if (kernel_correction_) f.push_back(Field::kernel_correction);
   if (artificial_stress_) f.push_back(Field::artificial_stress);
+  if (wall_ != Wall::no_slip) {
+    f.push_back(Field::wall_image);
+    f.push_back(Field::wall_velocity);
+  }
   return f;
 }
 
@@ -202,6 +208,7 @@ void SoilModule::initialize(ParticleSet& ps) {
     const double sv = -p[i];  // tension positive
     for (int c = 0; c < 3; ++c) s[6 * i + c] = k0_ * sv;
     s[6 * i + up] = sv;
+
   }
   if (initial_stress_ == InitialStress::file) read_initial_stress(ps);
   warn_inadmissible_initial_stress(ps);

@@ -2,6 +2,8 @@
 /// Elasto-plastic soil in SPH (Bui, Fukagawa, Sako & Ohno 2008): total-stress form of the
 /// momentum equation, stress updated per particle through materials/ with the velocity
 /// gradient of v(n+1/2), fixed dummy-particle walls with free slip, no slip or Coulomb friction.
+/// A free-slip (or friction) wall is a plane of symmetry for the velocity: each wall particle
+/// lends the soil velocity at its mirror image with the normal components reversed.
 ///
 /// Momentum:   dv_i/dt = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I
 ///                                   + f_ij^eta (R_i + R_j)) . grad_i W_ij + b   (tension positive)
@@ -58,6 +60,11 @@ class SoilModule : public Module {
  private:
   template <class K>
   void geometry_pass(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
+  /// Field::wall_velocity of the wall particles of free-slip and friction walls: the soil
+  /// velocity at the wall image with its normal components reversed.
+  template <class K>
+  void wall_image_velocities(ParticleSet& particles, const NeighbourList& neighbours,
+                             const K& kernel);
   template <class K>
   void velocity_gradient_with(ParticleSet& particles, const NeighbourList& neighbours,
                               const K& kernel);
@@ -96,6 +103,9 @@ class SoilModule : public Module {
   /// two is non-zero (with c = 0 the principal stresses are rarely tensile, so this skips the
   /// kernel value and the power of almost every pair).
   std::vector<unsigned char> has_artificial_stress_;
+  /// 1 for a wall particle of a slip wall with soil near its image (wall_velocity holds the
+  /// image velocity), 0 otherwise.
+  std::vector<unsigned char> has_image_;
 };
 
 }  // namespace geohazard::sph

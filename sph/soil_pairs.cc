@@ -1,6 +1,7 @@
-// Pair loops of the SPH soil module (equations in sph/soil.h): kernel-gradient correction and
-// wall normals, velocity gradient and continuity, wall stresses, momentum. Every loop is a
-// gather: particle i writes only its own entries, so results do not depend on the thread count.
+// Pair loops of the SPH soil module (equations in sph/soil.h): wall image velocities and
+// kernel-gradient correction, velocity gradient and continuity, wall stresses, momentum. Every
+// loop is a gather: particle i writes only its own entries, so results do not depend on the
+// thread count.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -13,23 +14,79 @@ namespace {
 /// Index of tensor component (a, b) in the 6-vector xx, yy, zz, xy, yz, xz.
 constexpr int voigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
 
-/// v_i - v_j for a soil neighbour; for a wall particle j (at rest) the whole v_i (no slip) or
-/// only its components normal to the faces j lies behind (free slip, friction): n_j holds one
-/// +-1 per such axis-aligned face, so the normal part is n_jd^2 v_id.
+/// v_i - v_j for a soil neighbour. A wall particle j lends the velocity v_w,j: on a no-slip
+/// wall zero (the wall at rest), on a free-slip or friction wall the soil velocity at its mirror
+/// image with the normal components reversed (SoilModule::wall_image_velocities), so that the
+/// wall is a plane of symmetry of the velocity field. A slip wall particle without soil near its
+/// image (image_j false) drops out of the tangential gradient: only the components normal to
+/// the faces it lies behind count, n_jd^2 v_id with n_j one +-1 per such axis-aligned face.
 template <int D>
-inline void relative_velocity(const double* v, const double* normal, std::size_t i, std::size_t j,
+inline void relative_velocity(const double* v, const double* v_wall, const double* normal,
+                              const unsigned char* image, std::size_t i, std::size_t j,
                               bool wall_j, bool slip, double* dv) {
   for (int d = 0; d < D; ++d) {
     const double n2 = normal[D * j + d] * normal[D * j + d];
-    dv[d] = !wall_j ? v[D * i + d] - v[D * j + d] : slip ? n2 * v[D * i + d] : v[D * i + d];
+    dv[d] = !wall_j    ? v[D * i + d] - v[D * j + d]
+            : !slip    ? v[D * i + d]
+            : image[j] ? v[D * i + d] - v_wall[D * j + d]
+                       : n2 * v[D * i + d];
   }
 }
 }  // namespace
 
 template <class K>
+void SoilModule::wall_image_velocities(ParticleSet& ps, const NeighbourList& nl, const K& kernel) {
+  constexpr int D = K::dimension;
+  const std::size_t n = ps.n_active();
+  const double* x = ps.data(Field::position);
+  const double* v = ps.data(Field::velocity);
+  const double* image = ps.data(Field::wall_image);
+  const double* normal = ps.data(Field::wall_normal);
+  double* vw = ps.data(Field::wall_velocity);
+  const std::int32_t* kind = ps.kind();
+  has_image_.resize(n);
+  unsigned char* has = has_image_.data();
+  // The image velocity is interpolated over the soil within one spacing of the image point
+  // (the kernel with h = dp/2): on the lattice that is the one particle at the image, so that
+  // the wall is a discrete plane of symmetry; a Shepard average over the full support would
+  // smear the free-surface layer into the wall. With no soil that close the full support is
+  // used, and with none there the wall particle has no image.
+  const K narrow(0.5 * env_.dp);
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t i = 0; i < n; ++i) {
+    has[i] = 0;
+    if (kind[i] != Kind::wall) continue;
+    double sum_n = 0, sum_w = 0, vn[D] = {}, vf[D] = {};
+    for (const std::uint32_t* it = nl.image_begin(i); it != nl.image_end(i); ++it) {
+      const std::uint32_t j = *it;
+      double r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = image[D * i + d] - x[D * j + d];
+        r2 += dx * dx;
+      }
+      const double r = std::sqrt(r2), wn = narrow.w(r), w = kernel.w(r);
+      sum_n += wn;
+      sum_w += w;
+      for (int d = 0; d < D; ++d) {
+        vn[d] += wn * v[D * j + d];
+        vf[d] += w * v[D * j + d];
+      }
+    }
+    const double total = sum_n > 0 ? sum_n : sum_w;
+    const double* sum_v = sum_n > 0 ? vn : vf;
+    for (int d = 0; d < D; ++d) {
+      const double reflect = normal[D * i + d] != 0 ? -1.0 : 1.0;
+      vw[D * i + d] = total > 0 ? reflect * sum_v[d] / total : 0.0;
+    }
+    has[i] = total > 0;
+  }
+}
+
+template <class K>
 void SoilModule::geometry_pass(ParticleSet& ps, const NeighbourList& nl, const K& kernel) {
   constexpr int D = K::dimension;
   geometry_fresh_ = true;
+  if (wall_ != Wall::no_slip) wall_image_velocities(ps, nl, kernel);
   if (!kernel_correction_) return;
   const std::size_t n = ps.n_active();
   const double* x = ps.data(Field::position);
@@ -78,10 +135,12 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
   const double* rho = ps.data(Field::density);
   const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
   const double* normal = ps.data(Field::wall_normal);
+  const bool slip = wall_ != Wall::no_slip;
+  const double* v_wall = slip ? ps.data(Field::wall_velocity) : nullptr;
+  const unsigned char* image = slip ? has_image_.data() : nullptr;
   double* G = ps.data(Field::velocity_gradient);
   double* drho = ps.data(Field::density_rate);
   const std::int32_t* kind = ps.kind();
-  const bool slip = wall_ != Wall::no_slip;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) {
@@ -100,7 +159,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
       const double VF = m[j] / rho[j] * kernel.gradient_factor(std::sqrt(r2));
       const bool wall_j = kind[j] == Kind::wall;
       double dv[D];
-      relative_velocity<D>(v, normal, i, j, wall_j, slip, dv);
+      relative_velocity<D>(v, v_wall, normal, image, i, j, wall_j, slip, dv);
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b) g[a][b] -= VF * dv[a] * dx[b];
     }
@@ -254,6 +313,8 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const unsigned char* has_r = artificial_stress_ ? has_artificial_stress_.data() : nullptr;
   const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
   const double* normal = ps.data(Field::wall_normal);
+  const double* v_wall = wall_ != Wall::no_slip ? ps.data(Field::wall_velocity) : nullptr;
+  const unsigned char* image = wall_ != Wall::no_slip ? has_image_.data() : nullptr;
   double* acc = ps.data(Field::acceleration);
   const std::int32_t* kind = ps.kind();
   const double h = env_.h;
@@ -306,7 +367,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       }
       const double rho_j = rho[j], m_j = m[j];
       double dv[D], vx = 0;
-      relative_velocity<D>(v, normal, i, j, wall_j, slip, dv);
+      relative_velocity<D>(v, v_wall, normal, image, i, j, wall_j, slip, dv);
       for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
       const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
       const double pi_ij = (-alpha_c * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);

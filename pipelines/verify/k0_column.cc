@@ -14,6 +14,7 @@ namespace {
 /// Target of the issue: stresses within 2 % below the top three particle layers.
 constexpr double target = 0.02;
 constexpr double height = 1.0;  ///< column height H of k0-column.prm [m]
+constexpr double width = 0.2;   ///< column width of k0-column.prm [m]
 }  // namespace
 
 K0Level run_k0_level(const VerifyOptions& options, int level) {
@@ -42,10 +43,23 @@ K0Level run_k0_level(const VerifyOptions& options, int level) {
   K0Level out;
   double settlement = 0, settlement_exact = 0;
   int n_top = 0;
+  out.profile.resize(static_cast<std::size_t>(std::lround(height / dp)));
+  for (std::size_t k = 0; k < out.profile.size(); ++k) out.profile[k].depth_over_dp = k + 0.5;
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
     const double yi = y0.at(ps.id()[i]);
     const double d = height - yi;
+    {
+      const double sv = rho * g * d;
+      const double eh = std::abs(s[6 * i] + K0 * sv) / (K0 * sv);
+      const double ev = std::abs(s[6 * i + 1] + sv) / sv;
+      auto& layer = out.profile.at(static_cast<std::size_t>(std::lround(d / dp - 0.5)));
+      const bool at_wall = x[2 * i] < dp || x[2 * i] > width - dp;
+      double& h = at_wall ? layer.horizontal_wall : layer.horizontal_centre;
+      double& v = at_wall ? layer.vertical_wall : layer.vertical_centre;
+      h = std::max(h, eh);
+      v = std::max(v, ev);
+    }
     if (d < dp) {
       settlement += yi - x[2 * i + 1];
       settlement_exact += rho * g * (height * yi - 0.5 * yi * yi) / M;
@@ -76,10 +90,13 @@ K0Level run_k0_level(const VerifyOptions& options, int level) {
 
 int verify_k0_column(const VerifyOptions& options) {
   std::vector<LevelResult> levels;
-  std::vector<std::vector<double>> rows;
+  std::vector<std::vector<double>> rows, profile_rows;
   for (int k = 0; k < options.levels; ++k) {
     const K0Level l = run_k0_level(options, k);
     levels.push_back(l.result);
+    for (const auto& p : l.profile)
+      profile_rows.push_back({double(k), l.result.dp, p.depth_over_dp, p.horizontal_wall,
+                              p.horizontal_centre, p.vertical_wall, p.vertical_centre});
     rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
                     l.result.wall_seconds, l.result.error, l.vertical_error, l.horizontal_error,
                     l.out_of_plane_error, l.settlement_error, l.max_speed, l.dt,
@@ -98,6 +115,10 @@ int verify_k0_column(const VerifyOptions& options) {
                "error (max stress error, d > 3 dp)", "sigma_v error", "sigma_h error",
                "sigma_zz error", "settlement error", "max speed at end [m/s]", "dt [s]", "passed"},
               rows);
+  write_table(options.output_dir + "/k0-column-profile.csv",
+              {"level", "dp [m]", "depth / dp", "sigma_h error at the walls",
+               "sigma_h error between", "sigma_v error at the walls", "sigma_v error between"},
+              profile_rows);
   return levels.back().passed ? 0 : 1;
 }
 

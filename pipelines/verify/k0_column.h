@@ -3,6 +3,8 @@
 /// damping. Closed form (shared verification_cases.md): sigma_v = -rho g d, sigma_h = K0 sigma_v
 /// with K0 = nu / (1 - nu), settlement u(y) = rho g (H y - y^2 / 2) / M.
 
+#include <vector>
+
 #include "pipelines/verify/verification.h"
 
 namespace geohazard::pipelines {
@@ -15,6 +17,15 @@ struct K0Level {
   double settlement_error = 0; ///< |u_top| / u_gravity (top-layer mean; K0 start: u = 0)
   double max_speed = 0;        ///< at the end [m/s]
   double dt = 0;               ///< first time step [s]
+  /// Per particle layer from the top (depth d = (k + 1/2) dp): the largest |relative error| of
+  /// sigma_h and of sigma_v in the two columns next to the side walls and in the columns
+  /// between them (the profile behind the maxima above).
+  struct Layer {
+    double depth_over_dp = 0;
+    double horizontal_wall = 0, horizontal_centre = 0;
+    double vertical_wall = 0, vertical_centre = 0;
+  };
+  std::vector<Layer> profile;
 };
 
 /// Runs level k (dp = 0.05 m / 2^k) of pipelines/scenes/k0-column.prm.

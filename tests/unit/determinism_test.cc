@@ -53,13 +53,16 @@ void expect_identical(const sph::ParticleSet& a, const sph::ParticleSet& b) {
 }
 }  // namespace
 
-TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
-  // The Bui collapse (Drucker-Prager, artificial stress, no-slip walls) at dp = 0.01 m.
+namespace {
+/// The Bui collapse (Drucker-Prager, artificial stress) at dp = 0.01 m with the given walls,
+/// run on two threads, on one, and restarted from its first checkpoint: bitwise the same.
+void expect_soil_runs_identical(const std::string& wall_condition, const std::string& tag) {
   const std::string soil = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/bui-collapse.prm";
   const std::vector<std::string> set = {"sph.dp=0.01", "sph.end_time=0.05",
                                         "output.visual_interval=0.05",
                                         "output.checkpoint_steps=200", "output.checkpoints_kept=100",
-                                        "sph.min_particles_per_thread=100"};
+                                        "sph.min_particles_per_thread=100",
+                                        "sph.soil.wall_condition=" + wall_condition};
   auto run_soil = [&](int threads, const std::string& dir, const std::string& restart) {
     pipelines::Scene scene(soil, set);
     pipelines::RunOptions options;
@@ -70,9 +73,9 @@ TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
     EXPECT_EQ(scene.run(options), 0);
     return scene.sph_stage()->particles();
   };
-  const std::string dir = fresh_dir("soil-t2");
+  const std::string dir = fresh_dir(tag + "-t2");
   const auto two = run_soil(2, dir, "");
-  const auto one = run_soil(1, fresh_dir("soil-t1"), "");
+  const auto one = run_soil(1, fresh_dir(tag + "-t1"), "");
   expect_identical(one, two);
   for (sph::Field f : {sph::Field::stress, sph::Field::plastic_strain}) {
     EXPECT_EQ(std::memcmp(one.vector(f).data(), two.vector(f).data(),
@@ -83,7 +86,7 @@ TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
     checkpoints.push_back(e.path().string());
   std::sort(checkpoints.begin(), checkpoints.end());
   ASSERT_GE(checkpoints.size(), 2u);
-  const std::string copy = fresh_dir("soil-restart");
+  const std::string copy = fresh_dir(tag + "-restart");
   std::filesystem::copy(dir, copy, std::filesystem::copy_options::recursive);
   const auto restarted = run_soil(
       1, copy, copy + "/state/" + std::filesystem::path(checkpoints.front()).filename().string());
@@ -91,6 +94,16 @@ TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
   EXPECT_EQ(std::memcmp(two.vector(sph::Field::stress).data(),
                         restarted.vector(sph::Field::stress).data(),
                         two.vector(sph::Field::stress).size() * sizeof(double)), 0);
+}
+}  // namespace
+
+TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
+  expect_soil_runs_identical("no_slip", "soil");
+}
+
+TEST(Determinism, SoilFreeSlipWallsOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
+  // Free-slip walls lend the soil velocity at their mirror images (image neighbour lists).
+  expect_soil_runs_identical("free_slip", "soil-free-slip");
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalParticles) {

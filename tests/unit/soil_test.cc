@@ -11,6 +11,7 @@
 
 #include "core/parameters.h"
 #include "sph/cell_grid.h"
+#include "sph/geometry.h"
 #include "sph/neighbour_list.h"
 
 using namespace geohazard;
@@ -138,6 +139,75 @@ TEST(Soil, UncorrectedGradientIsExactOnlyUpToTheLatticeSumInTheInterior) {
     EXPECT_NEAR(G[9 * i + 0], 0.0, 1e-12);
     EXPECT_NEAR(G[9 * i + 3], 0.0, 1e-12);
   }
+}
+
+TEST(Soil, FreeSlipWallIsAPlaneOfSymmetryOfTheVelocityGradient) {
+  // A soil block against one free-slip wall (the face x = 0) under v = (a x, b y), a field the
+  // mirror x -> -x maps onto itself (v_x odd, v_y even). Each wall particle lends the velocity
+  // of the soil at its image with v_x reversed, so a particle next to the wall sees the same
+  // field in its whole support as an interior one: its SPH gradient equals the interior value
+  // (lattice sum included) to round-off, where a wall at rest in the normal direction, or a
+  // tangential velocity copied from the particle itself, cuts the kernel.
+  const Environment env = environment(2);
+  SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.wall_condition", "free_slip"}})), env);
+  const int n = 16;
+  TankGeometry g;
+  g.dim = 2;
+  g.tank.upper = {n * env.dp, n * env.dp, 0};
+  g.walled = {true, false, false, false, false, false};
+  g.fluid = {g.tank};
+  g.wall_layers = 3;
+  ParticleSet ps(2);
+  for (Field f : soil.fields()) ps.require(f);
+  fill_particles(g, env.dp, soil.density(), 0.0, ps);
+  fill_wall_normals(g, ps);
+  fill_wall_images(g, ps);
+  CellGrid grid;
+  grid.setup(2, {{-4 * env.dp, -env.dp, 0}}, {{(n + 1) * env.dp, (n + 1) * env.dp, 1}},
+             2.0 * env.h);
+  grid.sort(ps);
+  NeighbourList nl;
+  nl.build(ps, grid, 2.0 * env.h);
+  const double a = 0.3, b = -0.7;
+  double* v = ps.data(Field::velocity);
+  const double* x = ps.data(Field::position);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const bool soil_i = ps.kind()[i] == Kind::fluid;
+    v[2 * i] = soil_i ? a * x[2 * i] : 0.0;
+    v[2 * i + 1] = soil_i ? b * x[2 * i + 1] : 0.0;
+  }
+  soil.configuration_rates(ps, nl);
+  // The wall particles lend the mirrored lattice velocity exactly.
+  const double* vw = ps.data(Field::wall_velocity);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::wall || x[2 * i + 1] < 0 || x[2 * i + 1] > n * env.dp) continue;
+    EXPECT_NEAR(vw[2 * i], a * x[2 * i], 1e-15) << i;
+    EXPECT_NEAR(vw[2 * i + 1], b * x[2 * i + 1], 1e-15) << i;
+  }
+  // Rows away from the top and bottom free surfaces: every column, the wall columns included,
+  // has the gradient of the middle column.
+  const double* G = ps.data(Field::velocity_gradient);
+  auto at = [&](int col, int row) {
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind()[i] == Kind::fluid && std::lround(x[2 * i] / env.dp - 0.5) == col &&
+          std::lround(x[2 * i + 1] / env.dp - 0.5) == row)
+        return i;
+    ADD_FAILURE() << "no particle at column " << col << ", row " << row;
+    return std::size_t(0);
+  };
+  int checked = 0;
+  for (int row = 3; row < n - 3; ++row) {
+    const std::size_t mid = at(n / 2, row);
+    EXPECT_NEAR(G[9 * mid + 0], a, 0.01 * std::abs(a));  // the lattice sum, 0.992
+    for (int col = 0; col < 3; ++col) {
+      const std::size_t i = at(col, row);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(G[9 * i + (c / 2) * 3 + c % 2], G[9 * mid + (c / 2) * 3 + c % 2], 1e-12)
+            << "column " << col << ", row " << row << ", component " << c;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * (n - 6));
 }
 
 TEST(Soil, UniformStressExertsNoForceInTheInteriorAndConservesMomentum) {

@@ -74,8 +74,9 @@ StabilityRun run_stability(const std::string& name, const std::vector<std::strin
 
 TEST(SoilVerification, K0ColumnLevel1) {
   const K0Level l = run_k0_level(options("k0-column"), 1);
+  // The target of the case: both stresses within 2 % below the top three particle layers.
   EXPECT_LT(l.vertical_error, 0.02);
-  EXPECT_LT(l.horizontal_error, 0.05);
+  EXPECT_LT(l.horizontal_error, 0.02);
   EXPECT_LT(l.out_of_plane_error, 1e-9);
   // At rest: far below the speed a particle gains falling one spacing, sqrt(2 g dp) = 0.7 m/s.
   EXPECT_LT(l.max_speed, 1e-4);
