@@ -517,14 +517,17 @@ void Seepage::compute_inflow() {
       if (b->second.type == Type::seepage_face && wet) wet_length += face->measure();
     }
   }
-  // A node shared by a head boundary and a seepage face (the foot of the face) is a head node:
-  // its reaction is counted once, with the head boundary.
-  std::set<types::global_dof_index> head_dofs;
-  for (const auto& [id, dofs] : group_dofs)
-    if (boundaries_.at(id).type == Type::head) head_dofs.insert(dofs.begin(), dofs.end());
-  for (auto& [id, dofs] : group_dofs)
-    if (boundaries_.at(id).type == Type::seepage_face)
-      for (const auto dof : head_dofs) dofs.erase(dof);
+  // Each node's reaction is counted once: a node shared by a head boundary and a seepage face
+  // (the foot of the face) with the head boundary, a node shared by two head boundaries or two
+  // seepage faces (a corner, a toe between two faces) with the lower boundary id.
+  std::set<types::global_dof_index> counted;
+  for (const Type type : {Type::head, Type::seepage_face})
+    for (auto& [id, dofs] : group_dofs) {
+      if (boundaries_.at(id).type != type) continue;
+      for (auto it = dofs.begin(); it != dofs.end();)
+        it = counted.count(*it) ? dofs.erase(it) : std::next(it);
+      counted.insert(dofs.begin(), dofs.end());
+    }
   for (const auto& [id, name] : names_) {
     const auto b = boundaries_.find(id);
     if (b == boundaries_.end() || b->second.type == Type::no_flow) continue;

@@ -1,5 +1,6 @@
 // Dam with a horizontal toe drain (Kozeny 1931) on the coarsest mesh (0.5 m cells): the
-// discharge and the phreatic line within the 2 %.
+// discharge and the phreatic line within the 2 %; an earth dam with a clay core: mass
+// conservation through the transient march.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,6 +8,7 @@
 
 #include "../mpi_environment.h"
 #include "fem_init/fem_stage.h"
+#include "pipelines/scene.h"
 #include "pipelines/verify/verification.h"
 
 namespace geohazard::pipelines {
@@ -38,4 +40,21 @@ TEST(FemSeepage, KozenyToeDrainDischargeAndPhreaticLine) {
   EXPECT_NEAR(v[5], 1.2311e-6, 0.02 * 1.2311e-6);  // measured +0.73 % (the capillary fringe)
   EXPECT_LT(v[8], 0.02);                           // measured 0.84 % of H
   EXPECT_GT(v[9], 50);                             // the line was found along the dam
+}
+
+TEST(FemSeepage, EarthDamWithCoreConservesMass) {
+  // A core/shell conductivity contrast of 1e-3 (earth-dam-seepage.prm): what the reservoir lets
+  // in leaves through the downstream face and ground, each node's reaction counted once where
+  // the two seepage faces meet at the toe.
+  Scene scene(std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/earth-dam-seepage.prm", {});
+  const auto record = scene.fem_stage()->run(testing::TempDir() + "/earth-dam-seepage");
+  const auto& s = record["seepage"];
+  const double in = s["inflow upstream_below_water [m^2/s]"].get<double>() +
+                    s["inflow left_below_water [m^2/s]"].get<double>();
+  const double out = -(s["inflow downstream [m^2/s]"].get<double>() +
+                       s["inflow downstream_ground [m^2/s]"].get<double>());
+  EXPECT_GT(in, 0);
+  EXPECT_NEAR(out, in, 1e-6 * in);  // the nonlinear stop is 1e-8 of the head range
+  // Water reaches the downstream side: a wetted seepage face.
+  EXPECT_GT(s["seepage face wetted length [m]"].get<double>(), 0);
 }
