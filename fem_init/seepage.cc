@@ -79,10 +79,7 @@ bool Seepage::march_to_steady(unsigned max_steps) {
   double dt = dt0;
   TrilinosWrappers::MPI::Vector start(owned_, comm_), change(owned_, comm_);
   for (unsigned step = 0; step < max_steps; ++step) {
-    make_constraints();
-    start = head_;
-    constraints_.distribute(start);
-    head_ = start;
+    constrain_head(start);
     head_old_ = start;
     pseudo_dt_ = dt;
     unsigned k = 0;
@@ -179,11 +176,8 @@ bool Seepage::iterate(bool newton, unsigned max_it, double tol, bool start_near)
   double omega = settings_.seepage.relaxation, previous = 1e300;
   unsigned it = 0;
   for (; it < max_it; ++it) {
-    make_constraints();
     TrilinosWrappers::MPI::Vector constrained(owned_, comm_);
-    constrained = head_;
-    constraints_.distribute(constrained);  // prescribed heads and wet faces into the iterate
-    head_ = constrained;
+    constrain_head(constrained);
     double dh = 0;
     const bool took_newton = newton && near && newton_step(dh);
     if (took_newton)
@@ -236,7 +230,7 @@ void Seepage::setup_system() {
       if (b == boundaries_.end() || b->second.type != Type::seepage_face) continue;
       for (unsigned v = 0; v < 2; ++v) {
         const double y = face->vertex(v)[1];
-        face_nodes_[face->vertex_dof_index(v, 0)] = {y, y < h_max};
+        face_nodes_[face->vertex_dof_index(v, 0)] = {y, false};  // wet flag: saturated_start
       }
     }
   }
@@ -258,6 +252,13 @@ void Seepage::saturated_start() {
   start = h_max;
   head_ = start;
   for (auto& [dof, node] : face_nodes_) node.second = node.first < h_max;
+}
+
+void Seepage::constrain_head(TrilinosWrappers::MPI::Vector& owned) {
+  make_constraints();
+  owned = head_;
+  constraints_.distribute(owned);  // prescribed heads and wet faces into the iterate
+  head_ = owned;
 }
 
 void Seepage::make_constraints() {

@@ -86,6 +86,9 @@ class Seepage {
   bool march_to_steady(unsigned max_steps);
   /// head_ of a body saturated at the highest prescribed head, seepage faces wet below it.
   void saturated_start();
+  /// Builds the constraints for the current seepage faces and applies them to head_; owned
+  /// receives the constrained head (owned entries).
+  void constrain_head(dealii::TrilinosWrappers::MPI::Vector& owned);
   /// The storage term of a pseudo-time step (pseudo_dt_ > 0) into the cell's Newton system.
   void add_storage(const dealii::DoFHandler<2>::active_cell_iterator& cell,
                    const dealii::FEValues<2>& fv, const MaterialProperties& m,

@@ -159,28 +159,18 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
   return deepest;
 }
 
-void fill_wall_normals(const TankGeometry& g, ParticleSet& ps) {
+void fill_wall_fields(const TankGeometry& g, ParticleSet& ps) {
   const int dim = g.dim;
   const double* x = ps.data(Field::position);
-  double* n = ps.data(Field::wall_normal);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.kind()[i] != Kind::wall) continue;
-    for (int d = 0; d < dim; ++d) {
-      const double xd = x[dim * i + d];
-      n[dim * i + d] = xd < g.tank.lower[d] ? 1.0 : xd > g.tank.upper[d] ? -1.0 : 0.0;
-    }
-  }
-}
-
-void fill_wall_images(const TankGeometry& g, ParticleSet& ps) {
-  const int dim = g.dim;
-  const double* x = ps.data(Field::position);
-  double* image = ps.data(Field::wall_image);
+  double* n = ps.has(Field::wall_normal) ? ps.data(Field::wall_normal) : nullptr;
+  double* image = ps.has(Field::wall_image) ? ps.data(Field::wall_image) : nullptr;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind()[i] != Kind::wall) continue;
     for (int d = 0; d < dim; ++d) {
       const double xd = x[dim * i + d], lo = g.tank.lower[d], hi = g.tank.upper[d];
-      image[dim * i + d] = xd < lo ? 2 * lo - xd : xd > hi ? 2 * hi - xd : xd;
+      const int side = xd < lo ? 1 : xd > hi ? -1 : 0;  // behind the lower / upper face
+      if (n) n[dim * i + d] = side;
+      if (image) image[dim * i + d] = side > 0 ? 2 * lo - xd : side < 0 ? 2 * hi - xd : xd;
     }
   }
 }

@@ -42,14 +42,12 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
 double fill_particles(const TankGeometry& geometry, double dp, double rho0, double g,
                       ParticleSet& particles);
 
-/// Writes Field::wall_normal of every wall particle: the sum of the inward unit normals of the
-/// tank faces the particle lies behind (components -1, 0, 1; a corner particle has two or three
-/// non-zero components, one per face).
-void fill_wall_normals(const TankGeometry& geometry, ParticleSet& particles);
-
-/// Writes Field::wall_image of every wall particle: its mirror image in the tank faces it lies
-/// behind (x_d -> 2 f_d - x_d on each such face f_d), a point inside the tank. On the initial
-/// lattice the image of a wall particle is a fluid lattice point.
-void fill_wall_images(const TankGeometry& geometry, ParticleSet& particles);
+/// Writes the wall fields the particles carry, for every wall particle:
+/// - Field::wall_normal: the sum of the inward unit normals of the tank faces the particle lies
+///   behind (components -1, 0, 1; a corner particle has two or three non-zero components, one
+///   per face);
+/// - Field::wall_image: its mirror image in those faces (x_d -> 2 f_d - x_d on each such face
+///   f_d), a point inside the tank; on the initial lattice a fluid lattice point.
+void fill_wall_fields(const TankGeometry& geometry, ParticleSet& particles);
 
 }  // namespace geohazard::sph

@@ -39,29 +39,12 @@ TEST(Retention, GardnerClosedForm) {
   EXPECT_EQ(r.relative_conductivity_derivative(-100.0), 0.0);
 }
 
-TEST(Retention, ConductivityDerivativeMatchesCentralDifferences) {
-  for (const RetentionLaw law : {RetentionLaw::van_genuchten, RetentionLaw::gardner}) {
-    for (const double g_n : {1.5, 2.0, 3.5}) {
-      Retention r;
-      r.law = law;
-      r.g_a = 1.7;
-      r.g_n = g_n;
-      r.k_rel_min = 1e-10;
-      for (const double psi : {-0.01, -0.1, -0.5, -1.0, -3.0}) {
-        const double d = 1e-5 * std::abs(psi);
-        const double fd =
-            (r.relative_conductivity(psi + d) - r.relative_conductivity(psi - d)) / (2 * d);
-        // Central differences: truncation (d/psi)^2 = 1e-10 and round-off 1e-16/1e-5 of k_rel
-        // relative, far below the 1e-6 asserted.
-        EXPECT_NEAR(r.relative_conductivity_derivative(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
-            << "law " << static_cast<int>(law) << " g_n " << g_n << " psi " << psi;
-      }
-    }
-  }
-}
-
-TEST(Retention, CapacityMatchesCentralDifferences) {
-  for (const RetentionLaw law : {RetentionLaw::van_genuchten, RetentionLaw::gardner}) {
+namespace {
+/// Calls f(r, psi) over both laws, g_n = 1.5, 2, 3.5 (g_a = 1.7, S from 0.1 to 0.95, k_rel_min
+/// 1e-10 so that no point is floored) and psi from -0.01 to -3 m.
+template <class F>
+void for_each_unsaturated_point(F f) {
+  for (const RetentionLaw law : {RetentionLaw::van_genuchten, RetentionLaw::gardner})
     for (const double g_n : {1.5, 2.0, 3.5}) {
       Retention r;
       r.law = law;
@@ -69,19 +52,36 @@ TEST(Retention, CapacityMatchesCentralDifferences) {
       r.g_n = g_n;
       r.s_res = 0.1;
       r.s_sat = 0.95;
-      for (const double psi : {-0.01, -0.1, -0.5, -1.0, -3.0}) {
-        // Richardson-extrapolated central differences with d = 1e-3 |psi|: truncation of order
-        // d^4 (1e-12 relative) and round-off 1e-16 / (d S') (1e-7 relative even at psi = -0.01,
-        // where S is within 1e-6 of 1), both below the 1e-6 asserted.
-        const auto central = [&](double d) {
-          return (r.saturation(psi + d) - r.saturation(psi - d)) / (2 * d);
-        };
-        const double d = 1e-3 * std::abs(psi);
-        const double fd = (4 * central(0.5 * d) - central(d)) / 3;
-        EXPECT_NEAR(r.capacity(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
-            << "law " << static_cast<int>(law) << " g_n " << g_n << " psi " << psi;
-      }
-      EXPECT_EQ(r.capacity(0.5), 0.0);  // saturated
+      r.k_rel_min = 1e-10;
+      for (const double psi : {-0.01, -0.1, -0.5, -1.0, -3.0}) f(r, psi);
     }
-  }
+}
+}  // namespace
+
+TEST(Retention, ConductivityDerivativeMatchesCentralDifferences) {
+  for_each_unsaturated_point([](const Retention& r, double psi) {
+    const double d = 1e-5 * std::abs(psi);
+    const double fd =
+        (r.relative_conductivity(psi + d) - r.relative_conductivity(psi - d)) / (2 * d);
+    // Central differences: truncation (d/psi)^2 = 1e-10 and round-off 1e-16/1e-5 of k_rel
+    // relative, far below the 1e-6 asserted.
+    EXPECT_NEAR(r.relative_conductivity_derivative(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
+        << "law " << static_cast<int>(r.law) << " g_n " << r.g_n << " psi " << psi;
+  });
+}
+
+TEST(Retention, CapacityMatchesCentralDifferences) {
+  for_each_unsaturated_point([](const Retention& r, double psi) {
+    // Richardson-extrapolated central differences with d = 1e-3 |psi|: truncation of order
+    // d^4 (1e-12 relative) and round-off 1e-16 / (d S') (1e-7 relative even at psi = -0.01,
+    // where S is within 1e-6 of 1), both below the 1e-6 asserted.
+    const auto central = [&](double d) {
+      return (r.saturation(psi + d) - r.saturation(psi - d)) / (2 * d);
+    };
+    const double d = 1e-3 * std::abs(psi);
+    const double fd = (4 * central(0.5 * d) - central(d)) / 3;
+    EXPECT_NEAR(r.capacity(psi), fd, 1e-6 * std::abs(fd) + 1e-12)
+        << "law " << static_cast<int>(r.law) << " g_n " << r.g_n << " psi " << psi;
+    EXPECT_EQ(r.capacity(-psi), 0.0);  // saturated
+  });
 }

@@ -160,8 +160,7 @@ TEST(Soil, FreeSlipWallIsAPlaneOfSymmetryOfTheVelocityGradient) {
   ParticleSet ps(2);
   for (Field f : soil.fields()) ps.require(f);
   fill_particles(g, env.dp, soil.density(), 0.0, ps);
-  fill_wall_normals(g, ps);
-  fill_wall_images(g, ps);
+  fill_wall_fields(g, ps);
   CellGrid grid;
   grid.setup(2, {{-4 * env.dp, -env.dp, 0}}, {{(n + 1) * env.dp, (n + 1) * env.dp, 1}},
              2.0 * env.h);
