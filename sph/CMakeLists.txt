@@ -14,3 +14,7 @@ add_library(geohazard_sph
 )
 geohazard_target_options(geohazard_sph)
 target_link_libraries(geohazard_sph PUBLIC geohazard_core geohazard_materials OpenMP::OpenMP_CXX Eigen3::Eigen)
+# The pair loops vectorise (omp simd) only when sqrt sets no errno and floating-point operations
+# may be evaluated speculatively (no trapping math): both change no result, since the code
+# neither reads errno nor enables floating-point traps.
+target_compile_options(geohazard_sph PRIVATE -fno-math-errno -fno-trapping-math)

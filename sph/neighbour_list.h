@@ -38,7 +38,10 @@ class NeighbourList {
  private:
   static constexpr int chunk_shift = 10;  ///< 1024 particles per chunk
   struct Lists {
+    /// Entries of each chunk of 1024 particles; a chunk's vector is a buffer that holds
+    /// used[c] entries (its size is the room it has, grown geometrically and kept).
     std::vector<std::vector<std::uint32_t>> chunks;
+    std::vector<std::size_t> used;
     std::vector<std::uint32_t> first;
     std::vector<std::uint16_t> count;
     const std::uint32_t* begin(std::size_t i) const {

@@ -103,8 +103,11 @@ void WaterModule::extrapolate_walls(ParticleSet& ps, const NeighbourList& nl, co
     double sum_w = 0, sum_p = 0, sum_v0 = 0, sum_v1 = 0, sum_v2 = 0;
     {
       // A wall particle's list holds its fluid neighbours only.
-      for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
-        const std::uint32_t j = *it;
+      const std::uint32_t* list = nl.begin(i);
+      const std::size_t n_j = nl.size(i);
+#pragma omp simd reduction(+ : sum_w, sum_p, sum_v0, sum_v1, sum_v2)
+      for (std::size_t k = 0; k < n_j; ++k) {
+        const std::uint32_t j = list[k];
         const double dx0 = xi0 - x[D * j], dx1 = xi1 - x[D * j + 1];
         const double dx2 = D == 3 ? xi2 - x[D * j + 2] : 0.0;
         const double w = kernel.w(std::sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2));
@@ -169,8 +172,11 @@ void WaterModule::continuity_with(ParticleSet& ps, const NeighbourList& nl, cons
     const double rho_i = rho[i];
     double div = 0, diff = 0;
     {
-      for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
-        const std::uint32_t j = *it;
+      const std::uint32_t* list = nl.begin(i);
+      const std::size_t n_j = nl.size(i);
+#pragma omp simd reduction(+ : div, diff)
+      for (std::size_t k = 0; k < n_j; ++k) {
+        const std::uint32_t j = list[k];
         const double dx0 = xi0 - x[D * j], dx1 = xi1 - x[D * j + 1];
         const double dx2 = D == 3 ? xi2 - x[D * j + 2] : 0.0;
         const double F = kernel.gradient_factor(std::sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2));
@@ -234,8 +240,11 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
     const double rho_i = rho[i], p_i = p[i];
     double a0 = 0, a1 = 0, a2 = 0, mu_i = 0;
     {
-      for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
-        const std::uint32_t j = *it;
+      const std::uint32_t* list = nl.begin(i);
+      const std::size_t n_j = nl.size(i);
+#pragma omp simd reduction(+ : a0, a1, a2) reduction(max : mu_i)
+      for (std::size_t k = 0; k < n_j; ++k) {
+        const std::uint32_t j = list[k];
         const double dx0 = xi0 - x[D * j], dx1 = xi1 - x[D * j + 1];
         const double dx2 = D == 3 ? xi2 - x[D * j + 2] : 0.0;
         const double r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
@@ -243,15 +252,20 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
         const double rho_j = rho[j], m_j = m[j];
         const bool fluid_j = kind[j] == Kind::fluid;
         const double viscous = fluid_j ? 1.0 : wall_viscous;
-        const double dv0 = vi0 - (fluid_j ? v[D * j] : v_wall[D * j]);
-        const double dv1 = vi1 - (fluid_j ? v[D * j + 1] : v_wall[D * j + 1]);
-        const double dv2 = D == 3 ? vi2 - (fluid_j ? v[D * j + 2] : v_wall[D * j + 2]) : 0.0;
+        // The fluid or the wall velocity of j, blended with the weights 1 and 0 (exact for
+        // finite velocities) rather than selected: GCC sinks the loads of a select into
+        // branches, which keeps the loop from vectorising.
+        const double f_j = fluid_j ? 1.0 : 0.0, w_j = 1.0 - f_j;
+        const double dv0 = vi0 - (f_j * v[D * j] + w_j * v_wall[D * j]);
+        const double dv1 = vi1 - (f_j * v[D * j + 1] + w_j * v_wall[D * j + 1]);
+        const double dv2 =
+            D == 3 ? vi2 - (f_j * v[D * j + 2] + w_j * v_wall[D * j + 2]) : 0.0;
         const double vx = dv0 * dx0 + dv1 * dx1 + dv2 * dx2;
         const double inv_r2 = 1.0 / (r2 + eta2);
         // Monaghan (1992) artificial viscosity, active for approaching pairs.
         const double mu = vx < 0 ? viscous * h * vx * inv_r2 : 0.0;
         const double pi_ij = (-alpha_c0 * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
-        mu_i = std::max(mu_i, -mu);
+        mu_i = -mu > mu_i ? -mu : mu_i;
         const double s = m_j * ((p_i + p[j]) / (rho_i * rho_j) + pi_ij) * F;
         // Laminar viscosity, Morris et al. (1997) in the form of Lo & Shao (2002).
         const double lam = viscous * m_j * four_nu * F * r2 * inv_r2 / (rho_i + rho_j);
