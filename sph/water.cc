@@ -265,7 +265,7 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
         // Monaghan (1992) artificial viscosity, active for approaching pairs.
         const double mu = vx < 0 ? viscous * h * vx * inv_r2 : 0.0;
         const double pi_ij = (-alpha_c0 * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
-        mu_i = -mu > mu_i ? -mu : mu_i;
+        mu_i = std::max(mu_i, -mu);
         const double s = m_j * ((p_i + p[j]) / (rho_i * rho_j) + pi_ij) * F;
         // Laminar viscosity, Morris et al. (1997) in the form of Lo & Shao (2002).
         const double lam = viscous * m_j * four_nu * F * r2 * inv_r2 / (rho_i + rho_j);
