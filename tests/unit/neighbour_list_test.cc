@@ -20,15 +20,30 @@ using namespace geohazard::sph;
 namespace {
 
 constexpr double radius = 0.1;
+constexpr double dp = 0.5 * radius;
 
-/// A lattice of spacing radius / 2 (so that lattice pairs lie at exactly the radius and at
+/// Lattice points per direction.
+int lattice_points(int dim) { return dim == 2 ? 40 : 12; }
+
+/// Squared distance of particles i and j, formed as the list builder's scalar code forms it.
+double distance2(const ParticleSet& ps, std::size_t i, std::size_t j) {
+  const int dim = ps.dim();
+  const double* x = ps.data(Field::position);
+  double r2 = 0;
+  for (int d = 0; d < dim; ++d) {
+    const double dx = x[dim * i + d] - x[dim * j + d];
+    r2 += dx * dx;
+  }
+  return r2;
+}
+
+/// A lattice of spacing dp = radius / 2 (so that lattice pairs lie at exactly the radius and at
 /// multiples of it) with every second particle jittered, kinds fluid or wall at random.
 ParticleSet particles(int dim, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.02 * radius, 0.02 * radius);
   ParticleSet ps(dim);
-  const int n = dim == 2 ? 40 : 12;
-  const double dp = 0.5 * radius;
+  const int n = lattice_points(dim);
   for (int k = 0; k < (dim == 3 ? n : 1); ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
@@ -41,20 +56,13 @@ ParticleSet particles(int dim, unsigned seed) {
 }
 
 /// The list particle i should have: ascending indices within the radius, itself excluded, fluid
-/// ones only for a wall particle; distances formed as the list builder's scalar code forms them.
+/// ones only for a wall particle.
 std::vector<std::uint32_t> brute_force(const ParticleSet& ps, std::size_t i) {
-  const int dim = ps.dim();
-  const double* x = ps.data(Field::position);
   std::vector<std::uint32_t> out;
   for (std::size_t j = 0; j < ps.n_active(); ++j) {
     if (j == i) continue;
     if (ps.kind()[i] == Kind::wall && ps.kind()[j] != Kind::fluid) continue;
-    double r2 = 0;
-    for (int d = 0; d < dim; ++d) {
-      const double dx = x[dim * i + d] - x[dim * j + d];
-      r2 += dx * dx;
-    }
-    if (r2 < radius * radius) out.push_back(static_cast<std::uint32_t>(j));
+    if (distance2(ps, i, j) < radius * radius) out.push_back(static_cast<std::uint32_t>(j));
   }
   return out;
 }
@@ -62,12 +70,11 @@ std::vector<std::uint32_t> brute_force(const ParticleSet& ps, std::size_t i) {
 void expect_lists_exact(int dim) {
   ParticleSet ps = particles(dim, 7u + dim);
   CellGrid grid;
-  const double size = dim == 2 ? 40 * 0.5 * radius : 12 * 0.5 * radius;
+  const double size = lattice_points(dim) * dp;
   grid.setup(dim, {{0, 0, 0}}, {{size, size, dim == 3 ? size : 1.0}}, radius);
   grid.sort(ps);
   ASSERT_EQ(ps.n_active(), ps.size());
   std::size_t entries = 0, near_radius = 0;
-  const double* x = ps.data(Field::position);
   const int threads_before = omp_get_max_threads();
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
@@ -79,12 +86,8 @@ void expect_lists_exact(int dim) {
       ASSERT_EQ(got, expected) << "particle " << i << ", " << threads << " thread(s)";
       if (threads == 1) {
         entries += got.size();
-        for (std::size_t j = 0; j < ps.n_active(); ++j) {
-          double r2 = 0;
-          for (int d = 0; d < dim; ++d)
-            r2 += (x[dim * i + d] - x[dim * j + d]) * (x[dim * i + d] - x[dim * j + d]);
-          near_radius += std::abs(r2 - radius * radius) < 1e-12;
-        }
+        for (std::size_t j = 0; j < ps.n_active(); ++j)
+          near_radius += std::abs(distance2(ps, i, j) - radius * radius) < 1e-12;
       }
     }
     EXPECT_EQ(nl.n_entries(), entries);
