@@ -8,6 +8,10 @@
 #include <cmath>
 #include <string>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace geohazard::sph {
 
 /// Wendland C2 (Wendland 1995; Dehnen & Aly 2012 normalisation): W = alpha_d (1 - q/2)^4 (2q + 1).
@@ -32,6 +36,14 @@ struct WendlandC2 {
     const double a = std::max(0.0, 1.0 - 0.5 * r * inv_h);
     return grad_coefficient * a * a * a;
   }
+#if defined(__AVX2__)
+  /// The same for four distances (sph/pair_simd.h).
+  __m256d gradient_factor(__m256d r) const {
+    const __m256d a = _mm256_max_pd(
+        _mm256_setzero_pd(), _mm256_set1_pd(1.0) - _mm256_set1_pd(0.5) * r * _mm256_set1_pd(inv_h));
+    return _mm256_set1_pd(grad_coefficient) * a * a * a;
+  }
+#endif
   double h, alpha_d, inv_h, grad_coefficient;
 };
 

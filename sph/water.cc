@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "core/parameters.h"
+#include "sph/pair_simd.h"
 
 namespace geohazard::sph {
 
@@ -170,6 +172,28 @@ void WaterModule::continuity_with(ParticleSet& ps, const NeighbourList& nl, cons
     const double xi0 = x[D * i], xi1 = x[D * i + 1], xi2 = D == 3 ? x[D * i + 2] : 0.0;
     const double vi0 = v[D * i], vi1 = v[D * i + 1], vi2 = D == 3 ? v[D * i + 2] : 0.0;
     const double rho_i = rho[i];
+#if defined(__AVX2__)
+    if constexpr (std::is_same_v<K, WendlandC2<2>>) {
+      using simd::broadcast;
+      const __m256d xi0v = broadcast(xi0), xi1v = broadcast(xi1), vi0v = broadcast(vi0),
+                    vi1v = broadcast(vi1), rho_iv = broadcast(rho_i), hg0v = broadcast(hg0),
+                    hg1v = broadcast(hg1);
+      __m256d div4 = _mm256_setzero_pd(), diff4 = _mm256_setzero_pd();
+      simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
+        __m256d xj0, xj1, vj0, vj1;
+        simd::gather2(x, j, xj0, xj1);
+        simd::gather2(v, j, vj0, vj1);
+        const __m256d dx0 = xi0v - xj0, dx1 = xi1v - xj1;
+        const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(dx0 * dx0 + dx1 * dx1));
+        const __m256d rho_j = simd::gather(rho, j);
+        const __m256d VF = simd::gather(m, j) / rho_j * F;
+        div4 += ((vi0v - vj0) * dx0 + (vi1v - vj1) * dx1) * VF;
+        diff4 -= simd::fluid(kind, j) * (rho_j - rho_iv + (hg0v * dx0 + hg1v * dx1)) * VF;
+      });
+      drho[i] = rho_i * simd::sum(div4) + diffusion * simd::sum(diff4);
+      continue;
+    }
+#endif
     double div = 0, diff = 0;
     {
       const std::uint32_t* list = nl.begin(i);
@@ -238,6 +262,53 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
     const double xi0 = x[D * i], xi1 = x[D * i + 1], xi2 = D == 3 ? x[D * i + 2] : 0.0;
     const double vi0 = v[D * i], vi1 = v[D * i + 1], vi2 = D == 3 ? v[D * i + 2] : 0.0;
     const double rho_i = rho[i], p_i = p[i];
+#if defined(__AVX2__)
+    if constexpr (std::is_same_v<K, WendlandC2<2>>) {
+      using simd::broadcast;
+      const __m256d xi0v = broadcast(xi0), xi1v = broadcast(xi1), vi0v = broadcast(vi0),
+                    vi1v = broadcast(vi1), rho_iv = broadcast(rho_i), p_iv = broadcast(p_i),
+                    one = broadcast(1.0), zero = _mm256_setzero_pd(), hv = broadcast(h),
+                    eta2v = broadcast(eta2), alpha_c0v = broadcast(alpha_c0),
+                    betav = broadcast(beta), four_nuv = broadcast(four_nu),
+                    wall_viscousv = broadcast(wall_viscous);
+      __m256d a0v = zero, a1v = zero, mu4 = zero;
+      simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
+        __m256d xj0, xj1, vj0, vj1;
+        simd::gather2(x, j, xj0, xj1);
+        simd::gather2(v, j, vj0, vj1);
+        const __m256d f_j = simd::fluid(kind, j);
+        if (no_slip_) {
+          // Blend in the wall velocity as the scalar loop does; for free slip v_wall = v.
+          __m256d wj0, wj1;
+          simd::gather2(v_wall, j, wj0, wj1);
+          const __m256d w_j = one - f_j;
+          vj0 = f_j * vj0 + w_j * wj0;
+          vj1 = f_j * vj1 + w_j * wj1;
+        }
+        const __m256d dx0 = xi0v - xj0, dx1 = xi1v - xj1;
+        const __m256d r2 = dx0 * dx0 + dx1 * dx1;
+        const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(r2));
+        const __m256d rho_j = simd::gather(rho, j), m_j = simd::gather(m, j);
+        const __m256d viscous = f_j + (one - f_j) * wall_viscousv;
+        const __m256d dv0 = vi0v - vj0, dv1 = vi1v - vj1;
+        const __m256d vx = dv0 * dx0 + dv1 * dx1;
+        const __m256d inv_r2 = one / (r2 + eta2v);
+        const __m256d mu =
+            _mm256_and_pd(_mm256_cmp_pd(vx, zero, _CMP_LT_OQ), viscous * hv * vx * inv_r2);
+        const __m256d rho_sum = rho_iv + rho_j;
+        const __m256d pi_ij = (betav * mu * mu - alpha_c0v * mu) * broadcast(2.0) / rho_sum;
+        mu4 = _mm256_max_pd(mu4, zero - mu);
+        const __m256d s_ij = m_j * ((p_iv + simd::gather(p, j)) / (rho_iv * rho_j) + pi_ij) * F;
+        const __m256d lam = viscous * m_j * four_nuv * F * r2 * inv_r2 / rho_sum;
+        a0v += lam * dv0 - s_ij * dx0;
+        a1v += lam * dv1 - s_ij * dx1;
+      });
+      acc[D * i] = simd::sum(a0v);
+      acc[D * i + 1] = simd::sum(a1v);
+      mu_max = std::max(mu_max, simd::max(mu4));
+      continue;
+    }
+#endif
     double a0 = 0, a1 = 0, a2 = 0, mu_i = 0;
     {
       const std::uint32_t* list = nl.begin(i);

@@ -460,6 +460,101 @@ TEST(Water, WallPressureIsTheHydrostaticExtrapolation) {
   EXPECT_GT(n_checked, 100u);
 }
 
+TEST(Water, PairSumsAreTheirDefinitionsOnADisorderedState) {
+  // The continuity and momentum rates of every fluid particle against the pair sums written out
+  // from their definitions, pair by pair over all particles within 2h (no neighbour list):
+  //   drho_i = rho_i sum_j V_j F_ij v_ij . x_ij
+  //            - 2 delta h c0 sum_(j fluid) (rho_j - rho_i + rho0 g . x_ij / c0^2) V_j F_ij,
+  //   a_i = sum_j m_j [nu_ij v_ij - ((p_i + p_j) / (rho_i rho_j) + Pi_ij) x_ij] F_ij,
+  // Pi_ij Monaghan's viscosity (alpha and beta), nu_ij the Lo & Shao laminar term, the wall
+  // velocity the mirrored one (no slip) or none (free slip). The state is disordered (positions
+  // moved by up to 0.3 dp, random velocities and densities) so that no term cancels by symmetry.
+  // The sums differ only in the order of their terms: 1e-12 of the sum of the terms' magnitudes.
+  for (const char* slip : {"no_slip", "free_slip"}) {
+    SCOPED_TRACE(slip);
+    const double alpha = 0.1, beta = 0.2, nu = 1e-3, delta = 0.1, c0 = 30;
+    auto c = hydrostatic_column({std::string("sph.water.wall_slip=") + slip,
+                                 "sph.water.sound_speed=30", "sph.water.alpha_pi=0.1",
+                                 "sph.water.beta_pi=0.2", "sph.water.viscosity=1e-3",
+                                 "sph.water.delta=0.1",
+                                 "sph.water.density_diffusion=fourtakas"});
+    const int dim = c->env.dim;
+    ASSERT_EQ(dim, 2);
+    ParticleSet& ps = c->ps;
+    const double rho0 = c->water->rest_density(), h = c->env.h, dp = c->env.dp;
+    std::mt19937 rng(4321u);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (std::size_t i = 0; i < ps.n_active(); ++i) {
+      if (ps.kind()[i] != Kind::fluid) continue;
+      for (int d = 0; d < dim; ++d) {
+        ps.data(Field::position)[dim * i + d] += 0.3 * dp * u(rng);
+        ps.data(Field::velocity)[dim * i + d] = u(rng);
+      }
+      ps.data(Field::density)[i] = rho0 * (1 + 0.01 * u(rng));
+    }
+    c->grid.sort(ps);
+    c->neighbours.build(ps, c->grid, 2 * h);
+    c->water->prepare(ps, c->neighbours);
+    c->water->interact(ps, c->neighbours);
+    c->water->configuration_rates(ps, c->neighbours);
+
+    const WendlandC2<2> kernel(h);
+    const bool no_slip = std::string(slip) == "no_slip";
+    const std::size_t n = ps.n_active();
+    const double* x = ps.data(Field::position);
+    const double* v = ps.data(Field::velocity);
+    const double* m = ps.data(Field::mass);
+    const double* rho = ps.data(Field::density);
+    const double* p = ps.data(Field::pressure);
+    const double* vw = no_slip ? ps.data(Field::wall_velocity) : nullptr;
+    const double g[2] = {c->env.gravity[0], c->env.gravity[1]};
+    std::size_t n_checked = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.kind()[i] != Kind::fluid) continue;
+      double div = 0, diff = 0, a[2] = {0, 0}, scale_drho = 0, scale_a = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == i || ps.kind()[j] == Kind::removed) continue;
+        const double dx[2] = {x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]};
+        const double r2 = dx[0] * dx[0] + dx[1] * dx[1];
+        if (r2 >= 4 * h * h) continue;
+        const bool fluid_j = ps.kind()[j] == Kind::fluid;
+        const double F = kernel.gradient_factor(std::sqrt(r2));
+        const double VF = m[j] / rho[j] * F;
+        // Continuity: walls are at rest.
+        const double vj[2] = {fluid_j ? v[2 * j] : 0.0, fluid_j ? v[2 * j + 1] : 0.0};
+        const double t_div = ((v[2 * i] - vj[0]) * dx[0] + (v[2 * i + 1] - vj[1]) * dx[1]) * VF;
+        div += t_div;
+        double t_diff = 0;
+        if (fluid_j)
+          t_diff = -(rho[j] - rho[i] + rho0 / (c0 * c0) * (g[0] * dx[0] + g[1] * dx[1])) * VF;
+        diff += t_diff;
+        scale_drho += std::abs(rho[i] * t_div) + std::abs(2 * delta * h * c0 * t_diff);
+        // Momentum.
+        const bool viscous = fluid_j || no_slip;
+        double uj[2] = {vj[0], vj[1]};
+        if (!fluid_j && no_slip) uj[0] = vw[2 * j], uj[1] = vw[2 * j + 1];
+        const double dv[2] = {v[2 * i] - uj[0], v[2 * i + 1] - uj[1]};
+        const double vx = dv[0] * dx[0] + dv[1] * dx[1];
+        const double mu = viscous && vx < 0 ? h * vx / (r2 + 0.01 * h * h) : 0.0;
+        const double Pi = (-alpha * c0 * mu + beta * mu * mu) * 2 / (rho[i] + rho[j]);
+        const double s = m[j] * ((p[i] + p[j]) / (rho[i] * rho[j]) + Pi) * F;
+        const double lam =
+            viscous ? m[j] * 4 * nu * F * r2 / (r2 + 0.01 * h * h) / (rho[i] + rho[j]) : 0.0;
+        for (int d = 0; d < 2; ++d) {
+          a[d] += lam * dv[d] - s * dx[d];
+          scale_a += std::abs(lam * dv[d]) + std::abs(s * dx[d]);
+        }
+      }
+      const double drho = rho[i] * div + 2 * delta * h * c0 * diff;
+      EXPECT_NEAR(ps.data(Field::density_rate)[i], drho, 1e-12 * scale_drho) << i;
+      for (int d = 0; d < 2; ++d)
+        EXPECT_NEAR(ps.data(Field::acceleration)[2 * i + d], a[d], 1e-12 * scale_a) << i << " " << d;
+      ++n_checked;
+    }
+    EXPECT_GT(n_checked, 100u);
+  }
+}
+
 TEST(Water, StiffHydrostaticColumnFeelsTheLatticeGradient) {
   // With p linear in depth, uniform density and a full lattice (fluid plus walls), the momentum
   // sum is exactly (V/rho) sum_j F x_ij x_ij^T grad p = c g upwards: c = 0.9922 is the lattice
