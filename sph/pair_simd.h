@@ -58,6 +58,12 @@ inline __m256d gather(const double* a, const std::uint32_t* j) {
   return _mm256_setr_pd(a[j[0]], a[j[1]], a[j[2]], a[j[3]]);
 }
 
+/// Component c of a field with `stride` components per particle, at four particles.
+inline __m256d gather(const double* a, std::size_t stride, std::size_t c, const std::uint32_t* j) {
+  return _mm256_setr_pd(a[stride * j[0] + c], a[stride * j[1] + c], a[stride * j[2] + c],
+                        a[stride * j[3] + c]);
+}
+
 /// 1 where the particle is fluid, 0 elsewhere.
 inline __m256d fluid(const std::int32_t* kind, const std::uint32_t* j) {
   const __m128i k = _mm_setr_epi32(kind[j[0]], kind[j[1]], kind[j[2]], kind[j[3]]);

@@ -5,7 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
+#include "sph/pair_simd.h"
 #include "sph/soil.h"
 
 namespace geohazard::sph {
@@ -148,6 +150,38 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
       continue;
     }
     double g[D][D] = {};
+    bool summed = false;
+#if defined(__AVX2__)
+    // 2D, Wendland C2, walls at rest (no slip): four neighbours at a time (see momentum_with).
+    if constexpr (std::is_same_v<K, WendlandC2<2>>) {
+      if (!slip) {
+        using simd::broadcast;
+        const __m256d xi0 = broadcast(x[2 * i]), xi1 = broadcast(x[2 * i + 1]),
+                      vi0 = broadcast(v[2 * i]), vi1 = broadcast(v[2 * i + 1]);
+        __m256d g00 = _mm256_setzero_pd(), g01 = g00, g10 = g00, g11 = g00;
+        simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
+          __m256d xj0, xj1, vj0, vj1;
+          simd::gather2(x, j, xj0, xj1);
+          simd::gather2(v, j, vj0, vj1);
+          const __m256d f_j = simd::fluid(kind, j);  // a no-slip wall lends v = 0
+          const __m256d dx0 = xi0 - xj0, dx1 = xi1 - xj1;
+          const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(dx0 * dx0 + dx1 * dx1));
+          const __m256d VF = simd::gather(m, j) / simd::gather(rho, j) * F;
+          const __m256d dv0 = (vi0 - f_j * vj0) * VF, dv1 = (vi1 - f_j * vj1) * VF;
+          g00 -= dv0 * dx0;
+          g01 -= dv0 * dx1;
+          g10 -= dv1 * dx0;
+          g11 -= dv1 * dx1;
+        });
+        g[0][0] = simd::sum(g00);
+        g[0][D - 1] = simd::sum(g01);
+        g[D - 1][0] = simd::sum(g10);
+        g[D - 1][D - 1] = simd::sum(g11);
+        summed = true;
+      }
+    }
+#endif
+    if (!summed)
     for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
       const std::uint32_t j = *it;
       double dx[D];
@@ -339,6 +373,69 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
     if (R)
       for (int c = 0; c < 6; ++c) Ri[c] = R[6 * i + c];
     double a[D] = {}, aw[D] = {}, mu_i = 0;
+    bool summed = false;
+#if defined(__AVX2__)
+    // 2D, Wendland C2, plain kernel gradient, walls at rest (no slip): the same sums four
+    // neighbours at a time (sph/pair_simd.h; the last group is filled up with i itself, whose
+    // terms vanish since x_ii = 0).
+    if constexpr (std::is_same_v<K, WendlandC2<2>>) {
+      if (!L && !slip) {
+        using simd::broadcast;
+        const __m256d xi0 = broadcast(x[2 * i]), xi1 = broadcast(x[2 * i + 1]),
+                      vi0 = broadcast(v[2 * i]), vi1 = broadcast(v[2 * i + 1]),
+                      rho_iv = broadcast(rho_i), zero = _mm256_setzero_pd(), one = broadcast(1.0),
+                      hv = broadcast(h), eta2v = broadcast(eta2), alpha_cv = broadcast(alpha_c),
+                      betav = broadcast(beta), S0 = broadcast(Si[0]), S1 = broadcast(Si[1]),
+                      S3 = broadcast(Si[3]), R0 = broadcast(Ri[0]), R1 = broadcast(Ri[1]),
+                      R3 = broadcast(Ri[3]);
+        const bool r_i = R && has_r[i];
+        __m256d a0 = zero, a1 = zero, mu4 = zero;
+        simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
+          __m256d xj0, xj1, vj0, vj1;
+          simd::gather2(x, j, xj0, xj1);
+          simd::gather2(v, j, vj0, vj1);
+          // A no-slip wall lends v = 0 (relative_velocity): mask its velocity out.
+          const __m256d f_j = simd::fluid(kind, j);
+          const __m256d dx0 = xi0 - xj0, dx1 = xi1 - xj1;
+          const __m256d r2 = dx0 * dx0 + dx1 * dx1;
+          const __m256d r = _mm256_sqrt_pd(r2);
+          const __m256d F = kernel.gradient_factor(r);
+          const __m256d rho_j = simd::gather(rho, j), m_j = simd::gather(m, j);
+          const __m256d dv0 = vi0 - f_j * vj0, dv1 = vi1 - f_j * vj1;
+          const __m256d vx = dv0 * dx0 + dv1 * dx1;
+          const __m256d mu =
+              _mm256_and_pd(_mm256_cmp_pd(vx, zero, _CMP_LT_OQ), hv * vx / (r2 + eta2v));
+          const __m256d pi_ij = (betav * mu * mu - alpha_cv * mu) * broadcast(2.0) / (rho_iv + rho_j);
+          mu4 = _mm256_max_pd(mu4, zero - mu);
+          const __m256d inv_rho_j2 = one / (rho_j * rho_j);
+          __m256d T0 = S0 + simd::gather(s, 6, 0, j) * inv_rho_j2 - pi_ij;
+          __m256d T1 = S1 + simd::gather(s, 6, 1, j) * inv_rho_j2 - pi_ij;
+          __m256d T3 = S3 + simd::gather(s, 6, 3, j) * inv_rho_j2;
+          if (R && (r_i || has_r[j[0]] || has_r[j[1]] || has_r[j[2]] || has_r[j[3]])) {
+            // f_ij^eta for the pairs with artificial stress, lane by lane as in the scalar loop.
+            alignas(32) double rl[4], fl[4];
+            _mm256_store_pd(rl, r);
+            for (int l = 0; l < 4; ++l) {
+              const double f = kernel.w(rl[l]) * inv_w_dp;
+              fl[l] = (r_i || has_r[j[l]]) && f > 0 ? std::exp(as_eta * std::log(f)) : 0.0;
+            }
+            const __m256d f_eta = _mm256_load_pd(fl);
+            T0 += f_eta * (R0 + simd::gather(R, 6, 0, j));
+            T1 += f_eta * (R1 + simd::gather(R, 6, 1, j));
+            T3 += f_eta * (R3 + simd::gather(R, 6, 3, j));
+          }
+          const __m256d g0 = F * dx0, g1 = F * dx1;
+          a0 += m_j * (T0 * g0 + T3 * g1);
+          a1 += m_j * (T3 * g0 + T1 * g1);
+        });
+        a[0] = simd::sum(a0);
+        a[1] = simd::sum(a1);
+        mu_i = simd::max(mu4);
+        summed = true;
+      }
+    }
+#endif
+    if (!summed)
     for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
       const std::uint32_t j = *it;
       double dx[D];

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "core/parameters.h"
 #include "sph/cell_grid.h"
@@ -252,6 +253,87 @@ TEST(Soil, UniformStressExertsNoForceInTheInteriorAndConservesMomentum) {
       EXPECT_NEAR(a[2 * i + 1], 0, 1e-9 * 3e4 / (soil.density() * env.dp)) << correction;
     }
   }
+}
+
+TEST(Soil, MomentumIsItsPairSumOnADisorderedState) {
+  // The acceleration of every particle against the pair sum written out from its definition,
+  // pair by pair over all particles within 2h (no neighbour list):
+  //   a_i = sum_j m_j (sigma_i / rho_i^2 + sigma_j / rho_j^2 - Pi_ij I + f_ij^eta (R_i + R_j))
+  //         . grad_i W_ij,
+  // Pi_ij Monaghan's viscosity, f_ij = W_ij / W(dp), R the artificial stress of the particles
+  // under tension. Positions moved by up to 0.3 dp, random stresses (some tensile, so R is
+  // active on part of the block), velocities and densities: no term cancels by symmetry. The
+  // sums differ only in the order of their terms: 1e-12 of the sum of their magnitudes.
+  const Environment env = environment(2);
+  const double alpha = 0.1, beta = 0.1, eta = 2.55;
+  SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.artificial_stress", "true"},
+                                                 {"sph.soil.artificial_stress_eta", "2.55"},
+                                                 {"sph.soil.alpha_pi", "0.1"},
+                                                 {"sph.soil.beta_pi", "0.1"}})),
+                  env);
+  Block b = make_block(env, soil, 12);
+  std::mt19937 rng(97u);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    for (int d = 0; d < 2; ++d) {
+      b.ps.data(Field::position)[2 * i + d] += 0.3 * env.dp * u(rng);
+      b.ps.data(Field::velocity)[2 * i + d] = 0.1 * u(rng);
+    }
+    b.ps.data(Field::density)[i] = soil.density() * (1 + 0.01 * u(rng));
+    double* s = b.ps.data(Field::stress) + 6 * i;
+    s[0] = -2e4 + 3e4 * u(rng);
+    s[1] = -2e4 + 3e4 * u(rng);
+    s[2] = -2e4;
+    s[3] = 1e4 * u(rng);
+  }
+  b.search();
+  soil.prepare(b.ps, b.neighbours);
+  soil.interact(b.ps, b.neighbours);
+
+  const WendlandC2<2> kernel(env.h);
+  const double h = env.h, eta2 = 0.01 * h * h, w_dp = kernel.w(env.dp);
+  const double alpha_c = alpha * soil.wave_speed();
+  const std::size_t n = b.ps.n_active();
+  const double* x = b.ps.data(Field::position);
+  const double* v = b.ps.data(Field::velocity);
+  const double* m = b.ps.data(Field::mass);
+  const double* rho = b.ps.data(Field::density);
+  const double* s = b.ps.data(Field::stress);
+  const double* R = b.ps.data(Field::artificial_stress);
+  auto has_r = [&](std::size_t i) {
+    for (int c = 0; c < 6; ++c)
+      if (R[6 * i + c] != 0) return true;
+    return false;
+  };
+  std::size_t n_with_r = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    n_with_r += has_r(i);
+    double a[2] = {0, 0}, scale = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx[2] = {x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]};
+      const double r2 = dx[0] * dx[0] + dx[1] * dx[1];
+      if (r2 >= 4 * h * h) continue;
+      const double r = std::sqrt(r2), F = kernel.gradient_factor(r);
+      const double vx = (v[2 * i] - v[2 * j]) * dx[0] + (v[2 * i + 1] - v[2 * j + 1]) * dx[1];
+      const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
+      const double Pi = (-alpha_c * mu + beta * mu * mu) * 2 / (rho[i] + rho[j]);
+      const double f_eta = has_r(i) || has_r(j) ? std::pow(kernel.w(r) / w_dp, eta) : 0.0;
+      double T[6];
+      for (int c = 0; c < 6; ++c)
+        T[c] = s[6 * i + c] / (rho[i] * rho[i]) + s[6 * j + c] / (rho[j] * rho[j]) -
+               (c < 3 ? Pi : 0.0) + f_eta * (R[6 * i + c] + R[6 * j + c]);
+      const double f0 = m[j] * (T[0] * F * dx[0] + T[3] * F * dx[1]);
+      const double f1 = m[j] * (T[3] * F * dx[0] + T[1] * F * dx[1]);
+      a[0] += f0;
+      a[1] += f1;
+      scale += std::abs(f0) + std::abs(f1);
+    }
+    const double* ai = b.ps.data(Field::acceleration) + 2 * i;
+    EXPECT_NEAR(ai[0], a[0], 1e-12 * scale) << i;
+    EXPECT_NEAR(ai[1], a[1], 1e-12 * scale) << i;
+  }
+  EXPECT_GT(n_with_r, 10u);  // the artificial stress takes part
 }
 
 TEST(Soil, ElasticUpdateFollowsHookeAndRotatesObjectively) {
