@@ -22,6 +22,7 @@ namespace geohazard::sph::simd {
 
 /// The four indices of group k of a list of n entries (k < n), filled up with self past n.
 struct Group {
+  Group() = default;
   Group(const std::uint32_t* list, std::size_t k, std::size_t n, std::uint32_t self) {
     for (int l = 0; l < 4; ++l) j[l] = k + l < n ? list[k + l] : self;
   }
@@ -29,13 +30,17 @@ struct Group {
 };
 
 /// Calls body(j) on each group of four indices of the list of n entries of particle self.
+/// The body has one call site, so that the compiler inlines it.
 template <class Body>
 inline void for_groups(const std::uint32_t* list, std::size_t n, std::size_t self, Body&& body) {
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) body(list + k);
-  if (k < n) {
-    const Group last(list, k, n, static_cast<std::uint32_t>(self));
-    body(last.j);
+  Group last;
+  for (std::size_t k = 0; k < n; k += 4) {
+    const std::uint32_t* j = list + k;
+    if (k + 4 > n) {
+      last = Group(list, k, n, static_cast<std::uint32_t>(self));
+      j = last.j;
+    }
+    body(j);
   }
 }
 
