@@ -58,6 +58,23 @@ inline void gather2(const double* a, const std::uint32_t* j, __m256d& c0, __m256
   c1 = _mm256_unpackhi_pd(p02, p13);  // a_1 of j0, j1 | j2, j3
 }
 
+/// The geometry of a group seen from the particle at (xi0, xi1): x_ij = x_i - x_j, |x_ij|^2, and
+/// the neighbours' velocities v_j (from the 2D field v).
+struct Pairs {
+  __m256d dx0, dx1, r2, vj0, vj1;
+};
+inline Pairs pairs(const double* x, const double* v, const std::uint32_t* j, __m256d xi0,
+                   __m256d xi1) {
+  Pairs p;
+  __m256d xj0, xj1;
+  gather2(x, j, xj0, xj1);
+  gather2(v, j, p.vj0, p.vj1);
+  p.dx0 = xi0 - xj0;
+  p.dx1 = xi1 - xj1;
+  p.r2 = p.dx0 * p.dx0 + p.dx1 * p.dx1;
+  return p;
+}
+
 /// The scalar field a at four particles.
 inline __m256d gather(const double* a, const std::uint32_t* j) {
   return _mm256_setr_pd(a[j[0]], a[j[1]], a[j[2]], a[j[3]]);

@@ -160,12 +160,9 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
                       vi0 = broadcast(v[2 * i]), vi1 = broadcast(v[2 * i + 1]);
         __m256d g00 = _mm256_setzero_pd(), g01 = g00, g10 = g00, g11 = g00;
         simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
-          __m256d xj0, xj1, vj0, vj1;
-          simd::gather2(x, j, xj0, xj1);
-          simd::gather2(v, j, vj0, vj1);
+          const auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0, xi1);
           const __m256d f_j = simd::fluid(kind, j);  // a no-slip wall lends v = 0
-          const __m256d dx0 = xi0 - xj0, dx1 = xi1 - xj1;
-          const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(dx0 * dx0 + dx1 * dx1));
+          const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(r2));
           const __m256d VF = simd::gather(m, j) / simd::gather(rho, j) * F;
           const __m256d dv0 = (vi0 - f_j * vj0) * VF, dv1 = (vi1 - f_j * vj1) * VF;
           g00 -= dv0 * dx0;
@@ -391,13 +388,9 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         const bool r_i = R && has_r[i];
         __m256d a0 = zero, a1 = zero, mu4 = zero;
         simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
-          __m256d xj0, xj1, vj0, vj1;
-          simd::gather2(x, j, xj0, xj1);
-          simd::gather2(v, j, vj0, vj1);
+          const auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0, xi1);
           // A no-slip wall lends v = 0 (relative_velocity): mask its velocity out.
           const __m256d f_j = simd::fluid(kind, j);
-          const __m256d dx0 = xi0 - xj0, dx1 = xi1 - xj1;
-          const __m256d r2 = dx0 * dx0 + dx1 * dx1;
           const __m256d r = _mm256_sqrt_pd(r2);
           const __m256d F = kernel.gradient_factor(r);
           const __m256d rho_j = simd::gather(rho, j), m_j = simd::gather(m, j);

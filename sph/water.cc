@@ -180,11 +180,8 @@ void WaterModule::continuity_with(ParticleSet& ps, const NeighbourList& nl, cons
                     hg1v = broadcast(hg1);
       __m256d div4 = _mm256_setzero_pd(), diff4 = _mm256_setzero_pd();
       simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
-        __m256d xj0, xj1, vj0, vj1;
-        simd::gather2(x, j, xj0, xj1);
-        simd::gather2(v, j, vj0, vj1);
-        const __m256d dx0 = xi0v - xj0, dx1 = xi1v - xj1;
-        const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(dx0 * dx0 + dx1 * dx1));
+        const auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0v, xi1v);
+        const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(r2));
         const __m256d rho_j = simd::gather(rho, j);
         const __m256d VF = simd::gather(m, j) / rho_j * F;
         div4 += ((vi0v - vj0) * dx0 + (vi1v - vj1) * dx1) * VF;
@@ -273,9 +270,7 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
                     wall_viscousv = broadcast(wall_viscous);
       __m256d a0v = zero, a1v = zero, mu4 = zero;
       simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
-        __m256d xj0, xj1, vj0, vj1;
-        simd::gather2(x, j, xj0, xj1);
-        simd::gather2(v, j, vj0, vj1);
+        auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0v, xi1v);
         const __m256d f_j = simd::fluid(kind, j);
         if (no_slip_) {
           // Blend in the wall velocity as the scalar loop does; for free slip v_wall = v.
@@ -285,8 +280,6 @@ void WaterModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const 
           vj0 = f_j * vj0 + w_j * wj0;
           vj1 = f_j * vj1 + w_j * wj1;
         }
-        const __m256d dx0 = xi0v - xj0, dx1 = xi1v - xj1;
-        const __m256d r2 = dx0 * dx0 + dx1 * dx1;
         const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(r2));
         const __m256d rho_j = simd::gather(rho, j), m_j = simd::gather(m, j);
         const __m256d viscous = f_j + (one - f_j) * wall_viscousv;
