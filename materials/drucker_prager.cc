@@ -20,8 +20,8 @@ void DruckerPrager::coefficients(DruckerPragerMatch match, double tan_phi, doubl
     }
     case DruckerPragerMatch::outer:
     case DruckerPragerMatch::inner: {
-      const double phi = std::atan(tan_phi);
-      const double s = std::sin(phi), co = std::cos(phi);
+      // sin and cos of phi = atan(tan_phi), 0 <= phi < 90 deg.
+      const double co = 1.0 / std::sqrt(1.0 + tan_phi * tan_phi), s = tan_phi * co;
       const double d = std::sqrt(3.0) * (match == DruckerPragerMatch::outer ? 3.0 - s : 3.0 + s);
       alpha = 2.0 * s / d;
       k = 6.0 * c * co / d;
@@ -32,7 +32,11 @@ void DruckerPrager::coefficients(DruckerPragerMatch match, double tan_phi, doubl
 
 DruckerPrager::DruckerPrager(const Elasticity& elasticity, const Strength& strength,
                              DruckerPragerMatch match)
-    : el_(elasticity), st_(strength), match_(match)
+    : el_(elasticity),
+      st_(strength),
+      match_(match),
+      tan_phi0_(std::tan(strength.phi0)),
+      tan_phir_(std::tan(strength.phir))
 {
   double k_unused;
   coefficients(match_, std::tan(st_.psi), 0.0, alpha_psi_, k_unused);
@@ -41,21 +45,21 @@ DruckerPrager::DruckerPrager(const Elasticity& elasticity, const Strength& stren
 double DruckerPrager::alpha_phi(double eps_p) const
 {
   double a, k;
-  coefficients(match_, st_.tan_friction(eps_p), st_.cohesion(eps_p), a, k);
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
   return a;
 }
 
 double DruckerPrager::k_c(double eps_p) const
 {
   double a, k;
-  coefficients(match_, st_.tan_friction(eps_p), st_.cohesion(eps_p), a, k);
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
   return k;
 }
 
 double DruckerPrager::tension_limit(double eps_p) const
 {
   double a, k;
-  coefficients(match_, st_.tan_friction(eps_p), st_.cohesion(eps_p), a, k);
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
   const double apex = a > 0.0 ? k / (3.0 * a) : std::numeric_limits<double>::infinity();
   return st_.tension_cutoff >= 0.0 ? std::min(st_.tension_cutoff, apex) : apex;
 }
@@ -63,14 +67,14 @@ double DruckerPrager::tension_limit(double eps_p) const
 double DruckerPrager::yield_function(const Tensor2& sigma, double eps_p) const
 {
   double a, k;
-  coefficients(match_, st_.tan_friction(eps_p), st_.cohesion(eps_p), a, k);
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
   return a * trace(sigma) + std::sqrt(j2(sigma)) - k;
 }
 
 Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, Tensor2& stress) const
 {
   double a, k;
-  coefficients(match_, st_.tan_friction(eps_p), st_.cohesion(eps_p), a, k);
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
   // The dilatancy cannot exceed the current friction (softened phi below psi).
   const double b = std::min(alpha_psi_, a);
   const double K = el_.bulk_modulus(), G = el_.shear_modulus();

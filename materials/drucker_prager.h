@@ -71,8 +71,15 @@ class DruckerPrager {
  private:
   Elasticity el_;
   Strength st_;
+  /// tan(phi'(eps_p)), with the tangents of the peak and residual angles taken once.
+  double tan_phi(double eps_p) const
+  {
+    return tan_phi0_ + (tan_phir_ - tan_phi0_) * st_.residual_fraction(eps_p);
+  }
+
   DruckerPragerMatch match_;
   double alpha_psi_;
+  double tan_phi0_, tan_phir_;  ///< tan(phi'_0), tan(phi'_r) [-]
 };
 
 }  // namespace geohazard::materials

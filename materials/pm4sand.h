@@ -27,7 +27,6 @@
 /// ratio alpha (the stress is kept). Stress reversals (eq. 31-34: alpha_in, alpha_in^true,
 /// alpha_in^p and the fabric at reversal) are detected at the start of each sub-increment from
 /// the elastic trial direction.
-#include <Eigen/LU>  // rotate_by_spin inverts a 3x3 matrix
 
 #include "materials/pm4sand_parameters.h"
 #include "materials/tensor.h"

@@ -45,6 +45,11 @@ double Strength::tan_friction(double eps_p) const
   return t0 + (tr - t0) * residual_weight(softening, eps_p, eps_r);
 }
 
+double Strength::residual_fraction(double eps_p) const
+{
+  return residual_weight(softening, eps_p, eps_r);
+}
+
 double Strength::cohesion_slope(double eps_p) const
 {
   return (cr - c0) * residual_weight_slope(softening, eps_p, eps_r);

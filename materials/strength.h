@@ -26,6 +26,9 @@ struct Strength {
   double cohesion(double eps_p) const;
   /// tan(phi'(eps_p)) [-].
   double tan_friction(double eps_p) const;
+  /// The weight w of the residual values at eps_p, x = x_0 + (x_r - x_0) w: 0 at peak, 1 at
+  /// residual [-]. A law that caches tan(phi'_0) and tan(phi'_r) forms tan(phi') with it.
+  double residual_fraction(double eps_p) const;
   /// d c' / d eps_p [Pa] and d tan(phi') / d eps_p [-] (for the return mapping).
   double cohesion_slope(double eps_p) const;
   double tan_friction_slope(double eps_p) const;

@@ -10,7 +10,7 @@
 /// Voigt order where 6-vectors are used: xx, yy, zz, xy, yz, xz, with engineering shear strain
 /// (gamma_xy = 2 eps_xy) in strain vectors and tensor shear in stress vectors.
 #include <Eigen/Core>
-#include <Eigen/LU>
+#include <Eigen/LU>  // determinant (j3), inverse
 #include <cmath>
 
 namespace geohazard::materials {
@@ -101,11 +101,19 @@ inline Tensor2 from_voigt_strain(const Voigt& v)
 /// W_ij = (dv_i/dx_j - dv_j/dx_i)/2), the Jaumann part of the stress update:
 /// sigma <- R sigma R^T with the Hughes-Winget rotation R = (I - dW/2)^-1 (I + dW/2), which is
 /// exactly orthogonal, so the invariants are unchanged to round-off for any increment; to first
-/// order it is sigma + dW sigma - sigma dW (Hughes & Winget 1980).
+/// order it is sigma + dW sigma - sigma dW (Hughes & Winget 1980). For the skew A = dW/2 with
+/// axial vector a (A x = a x x) this Cayley transform is R = I + 2 (A + A^2) / (1 + |a|^2),
+/// with A^2 = a a^T - |a|^2 I: no matrix inverse. dW must be skew.
 inline Tensor2 rotate_by_spin(const Tensor2& sigma, const Tensor2& spin_increment)
 {
-  const Tensor2 I = Tensor2::Identity();
-  const Tensor2 R = (I - 0.5 * spin_increment).inverse() * (I + 0.5 * spin_increment);
+  const Tensor2 A = 0.5 * spin_increment;
+  const double a0 = A(2, 1), a1 = A(0, 2), a2 = A(1, 0);
+  const double a_sq = a0 * a0 + a1 * a1 + a2 * a2;
+  const double f = 2.0 / (1.0 + a_sq);
+  Tensor2 R;
+  R << 1.0 - f * (a_sq - a0 * a0), f * (a0 * a1 - a2), f * (a0 * a2 + a1),
+      f * (a0 * a1 + a2), 1.0 - f * (a_sq - a1 * a1), f * (a1 * a2 - a0),
+      f * (a0 * a2 - a1), f * (a1 * a2 + a0), 1.0 - f * (a_sq - a2 * a2);
   return R * sigma * R.transpose();
 }
 

@@ -86,6 +86,23 @@ inline __m256d gather(const double* a, std::size_t stride, std::size_t c, const 
                         a[stride * j[3] + c]);
 }
 
+/// The four components of a record field (four doubles per particle) at four particles: one
+/// 32-byte load per particle and a 4x4 transpose. c[k] holds component k of j[0..3].
+inline void gather4(const double* a, const std::uint32_t* j, __m256d c[4]) {
+  const __m256d r0 = _mm256_loadu_pd(a + 4 * std::size_t(j[0]));
+  const __m256d r1 = _mm256_loadu_pd(a + 4 * std::size_t(j[1]));
+  const __m256d r2 = _mm256_loadu_pd(a + 4 * std::size_t(j[2]));
+  const __m256d r3 = _mm256_loadu_pd(a + 4 * std::size_t(j[3]));
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // a0 a1 | c0 c1
+  const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // b0 b1 | d0 d1
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);  // a2 a3 | c2 c3
+  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);  // b2 b3 | d2 d3
+  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 /// 1 where the particle is fluid, 0 elsewhere.
 inline __m256d fluid(const std::int32_t* kind, const std::uint32_t* j) {
   const __m128i k = _mm_setr_epi32(kind[j[0]], kind[j[1]], kind[j[2]], kind[j[3]]);

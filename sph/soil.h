@@ -106,6 +106,11 @@ class SoilModule : public Module {
   /// 1 for a wall particle of a slip wall with soil near its image (wall_velocity holds the
   /// image velocity), 0 otherwise.
   std::vector<unsigned char> has_image_;
+  /// Per particle sigma/rho^2 (xx, yy, xy) and rho, read by the 2D AVX2 momentum sum [Pa m6/kg2,
+  /// kg/m3].
+  std::vector<double> pair_record_;
+  /// Per particle V = m / rho, read by the 2D AVX2 velocity gradient sum [m3].
+  std::vector<double> volume_;
 };
 
 }  // namespace geohazard::sph

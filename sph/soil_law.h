@@ -3,7 +3,6 @@
 /// (Hooke with the Jaumann rotation) or Drucker-Prager from materials/ (softening, tension
 /// cut-off, non-associated flow, plane-strain / outer / inner Mohr-Coulomb match).
 
-#include <Eigen/LU>  // materials/tensor.h calls inverse() with Eigen/Core only
 #include <optional>
 
 

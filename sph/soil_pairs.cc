@@ -143,6 +143,15 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
   double* G = ps.data(Field::velocity_gradient);
   double* drho = ps.data(Field::density_rate);
   const std::int32_t* kind = ps.kind();
+#if defined(__AVX2__)
+  // The 2D sum reads the volumes V_j = m_j / rho_j, divided once per particle, not per pair.
+  if (std::is_same_v<K, WendlandC2<2>> && !slip) {
+    volume_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
+  }
+  const double* V = volume_.data();
+#endif
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) {
@@ -163,7 +172,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
           const auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0, xi1);
           const __m256d f_j = simd::fluid(kind, j);  // a no-slip wall lends v = 0
           const __m256d F = kernel.gradient_factor(_mm256_sqrt_pd(r2));
-          const __m256d VF = simd::gather(m, j) / simd::gather(rho, j) * F;
+          const __m256d VF = simd::gather(V, j) * F;
           const __m256d dv0 = (vi0 - f_j * vj0) * VF, dv1 = (vi1 - f_j * vj1) * VF;
           g00 -= dv0 * dx0;
           g01 -= dv0 * dx1;
@@ -296,16 +305,21 @@ void SoilModule::compute_artificial_stress(ParticleSet& ps) {
     const double f = -eps / (rho[i] * rho[i]);
     for (int c = 0; c < 6; ++c) Ri[c] = 0;
     if (dim == 2) {
-      // In-plane principal stresses of [[xx, xy], [xy, yy]] (Gray et al. 2001, eq. 4.5-4.7).
+      // In-plane principal stresses of [[xx, xy], [xy, yy]] (Gray et al. 2001, eq. 4.5-4.7)
+      // without the angle: with tan 2 theta = 2 xy / (xx - yy), cos 2 theta = (xx - yy) / (2 rad)
+      // and sin 2 theta = xy / rad, so c^2 = (1 + cos 2 theta) / 2, s^2 = (1 - cos 2 theta) / 2,
+      // c s = sin 2 theta / 2, and sigma_1,2 = (xx + yy) / 2 +- rad.
       const double xx = si[0], yy = si[1], xy = si[3];
-      const double theta = 0.5 * std::atan2(2.0 * xy, xx - yy);
-      const double c = std::cos(theta), sn = std::sin(theta);
-      const double s1 = c * c * xx + 2 * c * sn * xy + sn * sn * yy;
-      const double s2 = sn * sn * xx - 2 * c * sn * xy + c * c * yy;
+      const double half_diff = 0.5 * (xx - yy);
+      const double rad = std::sqrt(half_diff * half_diff + xy * xy);
+      const double cos2 = rad > 0 ? half_diff / rad : 1.0, sin2 = rad > 0 ? xy / rad : 0.0;
+      const double cc = 0.5 * (1.0 + cos2), ss = 0.5 * (1.0 - cos2), cs = 0.5 * sin2;
+      const double mean = 0.5 * (xx + yy);
+      const double s1 = mean + rad, s2 = mean - rad;
       const double r1 = s1 > 0 ? f * s1 : 0.0, r2 = s2 > 0 ? f * s2 : 0.0;
-      Ri[0] = c * c * r1 + sn * sn * r2;
-      Ri[1] = sn * sn * r1 + c * c * r2;
-      Ri[3] = c * sn * (r1 - r2);
+      Ri[0] = cc * r1 + ss * r2;
+      Ri[1] = ss * r1 + cc * r2;
+      Ri[3] = cs * (r1 - r2);
       Ri[2] = si[2] > 0 ? f * si[2] : 0.0;
     } else {
       Eigen::Matrix3d t;
@@ -356,6 +370,25 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const double tan_delta = tan_delta_, dt = dt_, xi_l = xi_l_, c_d = c_d_;
   const double* gravity = env_.gravity.data();
   double mu_max = 0;
+#if defined(__AVX2__)
+  // The 2D sums below read, per neighbour, sigma_j / rho_j^2 (xx, yy, xy) and rho_j as one
+  // record of four doubles: one load per neighbour instead of four, and the division by
+  // rho_j^2 once per particle instead of once per pair (the same products as the scalar loop).
+  const bool records = std::is_same_v<K, WendlandC2<2>> && !L && !slip;
+  if (records) {
+    pair_record_.resize(4 * n);
+    double* rec = pair_record_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double inv_rho_j2 = 1.0 / (rho[j] * rho[j]);
+      rec[4 * j] = s[6 * j] * inv_rho_j2;
+      rec[4 * j + 1] = s[6 * j + 1] * inv_rho_j2;
+      rec[4 * j + 2] = s[6 * j + 3] * inv_rho_j2;
+      rec[4 * j + 3] = rho[j];
+    }
+  }
+  const double* rec = pair_record_.data();
+#endif
 
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : mu_max)
   for (std::size_t i = 0; i < n; ++i) {
@@ -376,11 +409,11 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
     // neighbours at a time (sph/pair_simd.h; the last group is filled up with i itself, whose
     // terms vanish since x_ii = 0).
     if constexpr (std::is_same_v<K, WendlandC2<2>>) {
-      if (!L && !slip) {
+      if (records) {
         using simd::broadcast;
         const __m256d xi0 = broadcast(x[2 * i]), xi1 = broadcast(x[2 * i + 1]),
                       vi0 = broadcast(v[2 * i]), vi1 = broadcast(v[2 * i + 1]),
-                      rho_iv = broadcast(rho_i), zero = _mm256_setzero_pd(), one = broadcast(1.0),
+                      rho_iv = broadcast(rho_i), zero = _mm256_setzero_pd(),
                       hv = broadcast(h), eta2v = broadcast(eta2), alpha_cv = broadcast(alpha_c),
                       betav = broadcast(beta), S0 = broadcast(Si[0]), S1 = broadcast(Si[1]),
                       S3 = broadcast(Si[3]), R0 = broadcast(Ri[0]), R1 = broadcast(Ri[1]),
@@ -393,17 +426,18 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
           const __m256d f_j = simd::fluid(kind, j);
           const __m256d r = _mm256_sqrt_pd(r2);
           const __m256d F = kernel.gradient_factor(r);
-          const __m256d rho_j = simd::gather(rho, j), m_j = simd::gather(m, j);
+          __m256d Sj[4];  // sigma_j / rho_j^2 (xx, yy, xy), rho_j
+          simd::gather4(rec, j, Sj);
+          const __m256d rho_j = Sj[3], m_j = simd::gather(m, j);
           const __m256d dv0 = vi0 - f_j * vj0, dv1 = vi1 - f_j * vj1;
           const __m256d vx = dv0 * dx0 + dv1 * dx1;
           const __m256d mu =
               _mm256_and_pd(_mm256_cmp_pd(vx, zero, _CMP_LT_OQ), hv * vx / (r2 + eta2v));
           const __m256d pi_ij = (betav * mu * mu - alpha_cv * mu) * broadcast(2.0) / (rho_iv + rho_j);
           mu4 = _mm256_max_pd(mu4, zero - mu);
-          const __m256d inv_rho_j2 = one / (rho_j * rho_j);
-          __m256d T0 = S0 + simd::gather(s, 6, 0, j) * inv_rho_j2 - pi_ij;
-          __m256d T1 = S1 + simd::gather(s, 6, 1, j) * inv_rho_j2 - pi_ij;
-          __m256d T3 = S3 + simd::gather(s, 6, 3, j) * inv_rho_j2;
+          __m256d T0 = S0 + Sj[0] - pi_ij;
+          __m256d T1 = S1 + Sj[1] - pi_ij;
+          __m256d T3 = S3 + Sj[2];
           if (R && (r_i || has_r[j[0]] || has_r[j[1]] || has_r[j[2]] || has_r[j[3]])) {
             // f_ij^eta for the pairs with artificial stress, lane by lane as in the scalar loop.
             alignas(32) double rl[4], fl[4];

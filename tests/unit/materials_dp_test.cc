@@ -177,6 +177,30 @@ TEST(DruckerPrager, JaumannRotationKeepsInvariants) {
   EXPECT_GT(std::abs(s.stress(0, 0) + 100e3), 1e3);
 }
 
+TEST(DruckerPrager, JaumannRotationIsTheHughesWingetRotation) {
+  // rotate_by_spin forms R = (I - dW/2)^-1 (I + dW/2) in closed form: against the definition
+  // with a matrix inverse, for a small and a large spin increment, and to first order
+  // sigma + dW sigma - sigma dW.
+  gm::Tensor2 sigma;
+  sigma << -100e3, 20e3, 5e3, 20e3, -40e3, -8e3, 5e3, -8e3, -60e3;
+  const gm::Tensor2 I = gm::Tensor2::Identity();
+  for (double scale : {1e-3, 0.7}) {
+    gm::Tensor2 W;
+    W << 0, 0.3, -0.5, -0.3, 0, 0.8, 0.5, -0.8, 0;
+    W *= scale;
+    const gm::Tensor2 R = (I - 0.5 * W).inverse() * (I + 0.5 * W);
+    const gm::Tensor2 expected = R * sigma * R.transpose();
+    EXPECT_LT((gm::rotate_by_spin(sigma, W) - expected).norm(), 1e-13 * sigma.norm())
+        << "spin scale " << scale;
+  }
+  gm::Tensor2 W;
+  W << 0, 3e-6, -5e-6, -3e-6, 0, 8e-6, 5e-6, -8e-6, 0;
+  const gm::Tensor2 first_order = sigma + W * sigma - sigma * W;
+  // The second-order remainder is about |W|^2 |sigma| = 1e-10 |sigma|.
+  EXPECT_LT((gm::rotate_by_spin(sigma, W) - first_order).norm(), 1e-9 * sigma.norm());
+  EXPECT_GT((gm::rotate_by_spin(sigma, W) - sigma).norm(), 1e-6 * sigma.norm());
+}
+
 TEST(DruckerPrager, CyclicShearStaysAdmissibleAndDissipates) {
   // Strain-controlled cyclic simple shear at constant vertical stress: f <= 0 at every step and the
   // plastic work over each closed strain cycle is positive (Drucker's postulate).

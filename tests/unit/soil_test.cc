@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <map>
 #include <random>
@@ -253,6 +255,61 @@ TEST(Soil, UniformStressExertsNoForceInTheInteriorAndConservesMomentum) {
       EXPECT_NEAR(a[2 * i + 1], 0, 1e-9 * 3e4 / (soil.density() * env.dp)) << correction;
     }
   }
+}
+
+TEST(Soil, ArtificialStressActsOnTheTensilePrincipalStressesAlone) {
+  // R = -epsilon / rho^2 sum_k <sigma_k>+ n_k n_k^T over the in-plane principal stresses and
+  // directions (Gray, Monaghan & Swift 2001), R_zz from sigma_zz: against Eigen's eigen
+  // decomposition, for random states and the special ones (isotropic, pure shear, a principal
+  // axis along x or y, all compressive).
+  const Environment env = environment(2);
+  const double eps = 0.5;
+  SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.artificial_stress", "true"},
+                                                 {"sph.soil.artificial_stress_epsilon", "0.5"}})),
+                  env);
+  Block b = make_block(env, soil, 12);
+  std::mt19937 rng(5u);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double special[][4] = {{3e4, 3e4, 0, 1e4},     {-2e4, -2e4, 0, -1e4}, {0, 0, 2e4, 0},
+                               {4e4, -1e4, 0, 2e4},    {-1e4, 4e4, 0, -3e4},  {-3e4, -1e4, 0, 0},
+                               {1e4, 1e4, 1e3, 1e4}};
+  const std::size_t n = b.ps.n_active();
+  double* s = b.ps.data(Field::stress);
+  double* rho = b.ps.data(Field::density);
+  for (std::size_t i = 0; i < n; ++i) {
+    double* si = s + 6 * i;
+    const std::size_t k = i % 16;
+    if (k < 7) {
+      si[0] = special[k][0], si[1] = special[k][1], si[3] = special[k][2], si[2] = special[k][3];
+    } else {
+      si[0] = 3e4 * u(rng), si[1] = 3e4 * u(rng), si[3] = 2e4 * u(rng), si[2] = 1e4 * u(rng);
+    }
+    rho[i] = soil.density() * (1 + 0.01 * u(rng));
+  }
+  soil.prepare(b.ps, b.neighbours);
+  const double* R = b.ps.data(Field::artificial_stress);
+  int tensile = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* si = s + 6 * i;
+    Eigen::Matrix2d t;
+    t << si[0], si[3], si[3], si[1];
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(t);
+    const double f = -eps / (rho[i] * rho[i]);
+    Eigen::Matrix2d expected = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < 2; ++k)
+      if (es.eigenvalues()(k) > 0)
+        expected += f * es.eigenvalues()(k) * es.eigenvectors().col(k) *
+                    es.eigenvectors().col(k).transpose();
+    tensile += expected.norm() > 0;
+    const double scale = std::abs(f) * t.norm();
+    EXPECT_NEAR(R[6 * i + 0], expected(0, 0), 1e-12 * scale) << "particle " << i;
+    EXPECT_NEAR(R[6 * i + 1], expected(1, 1), 1e-12 * scale) << "particle " << i;
+    EXPECT_NEAR(R[6 * i + 3], expected(0, 1), 1e-12 * scale) << "particle " << i;
+    EXPECT_EQ(R[6 * i + 2], si[2] > 0 ? f * si[2] : 0.0) << "particle " << i;
+    EXPECT_EQ(R[6 * i + 4], 0.0);
+    EXPECT_EQ(R[6 * i + 5], 0.0);
+  }
+  EXPECT_GT(tensile, static_cast<int>(n / 2));
 }
 
 TEST(Soil, MomentumIsItsPairSumOnADisorderedState) {
