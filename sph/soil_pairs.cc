@@ -345,6 +345,27 @@ void SoilModule::prepare(ParticleSet& ps, const NeighbourList& nl) {
   if (artificial_stress_) compute_artificial_stress(ps);
 }
 
+#if defined(__AVX2__)
+namespace {
+/// f_ij^eta = (W_ij / W(dp))^eta of a group of four pairs, lane by lane as in the scalar loop,
+/// 0 where neither particle carries artificial stress. Kept out of line: most groups have no
+/// artificial stress, and the group body stays small enough to be inlined.
+template <class K>
+[[gnu::noinline]] __m256d artificial_stress_factor(const K& kernel, __m256d r, bool r_i,
+                                                   const unsigned char* has_r,
+                                                   const std::uint32_t* j, double inv_w_dp,
+                                                   double eta) {
+  alignas(32) double rl[4], fl[4];
+  _mm256_store_pd(rl, r);
+  for (int l = 0; l < 4; ++l) {
+    const double f = kernel.w(rl[l]) * inv_w_dp;
+    fl[l] = (r_i || has_r[j[l]]) && f > 0 ? std::exp(eta * std::log(f)) : 0.0;
+  }
+  return _mm256_load_pd(fl);
+}
+}  // namespace
+#endif
+
 template <class K>
 void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K& kernel) {
   constexpr int D = K::dimension;
@@ -420,7 +441,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
                       R3 = broadcast(Ri[3]);
         const bool r_i = R && has_r[i];
         __m256d a0 = zero, a1 = zero, mu4 = zero;
-        simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) {
+        simd::for_groups(nl.begin(i), nl.size(i), i, [&](const std::uint32_t* j) __attribute__((always_inline)) {
           const auto [dx0, dx1, r2, vj0, vj1] = simd::pairs(x, v, j, xi0, xi1);
           // A no-slip wall lends v = 0 (relative_velocity): mask its velocity out.
           const __m256d f_j = simd::fluid(kind, j);
@@ -439,14 +460,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
           __m256d T1 = S1 + Sj[1] - pi_ij;
           __m256d T3 = S3 + Sj[2];
           if (R && (r_i || has_r[j[0]] || has_r[j[1]] || has_r[j[2]] || has_r[j[3]])) {
-            // f_ij^eta for the pairs with artificial stress, lane by lane as in the scalar loop.
-            alignas(32) double rl[4], fl[4];
-            _mm256_store_pd(rl, r);
-            for (int l = 0; l < 4; ++l) {
-              const double f = kernel.w(rl[l]) * inv_w_dp;
-              fl[l] = (r_i || has_r[j[l]]) && f > 0 ? std::exp(as_eta * std::log(f)) : 0.0;
-            }
-            const __m256d f_eta = _mm256_load_pd(fl);
+            const __m256d f_eta = artificial_stress_factor(kernel, r, r_i, has_r, j, inv_w_dp, as_eta);
             T0 += f_eta * (R0 + simd::gather(R, 6, 0, j));
             T1 += f_eta * (R1 + simd::gather(R, 6, 1, j));
             T3 += f_eta * (R3 + simd::gather(R, 6, 3, j));
