@@ -1,5 +1,7 @@
 #include "sph/cell_grid.h"
 
+#include <omp.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -68,24 +70,58 @@ std::size_t CellGrid::sort(ParticleSet& particles) {
   }
 
   // Stable counting sort of particle indices by cell: the order inside a cell is the previous
-  // order, so the result depends only on the state, never on the thread count.
-  std::fill(count_.begin(), count_.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) ++count_[cell_of_[i]];
-  std::uint32_t running = 0;
-  for (std::size_t c = 0; c < count_.size(); ++c) {
-    start_[c] = running;
-    running += count_[c];
-  }
+  // order, so the result depends only on the state, never on the thread count. In parallel:
+  // each thread counts the cells of its own block of particles, thread t's particles of a cell
+  // go after those of the threads before it (blocks are in index order), and each thread then
+  // scatters its block in order. The permutation is that of the serial sort for any number of
+  // threads.
+  const std::size_t n_slots = start_.size();  // n_cells + 1: the last one holds the removed
   order_.resize(n);
-  std::vector<std::uint32_t>& next = count_;
-  for (std::size_t c = 0; c < start_.size(); ++c) next[c] = start_[c];
-  for (std::size_t i = 0; i < n; ++i) order_[next[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-
   bool identity = true;
-  for (std::size_t k = 0; k < n && identity; ++k) identity = order_[k] == k;
+#pragma omp parallel
+  {
+    const std::size_t n_threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    thread_count_.assign(n_threads * n_slots, 0u);
+    // (implicit barrier)
+    const std::size_t b = n * t / n_threads, e = n * (t + 1) / n_threads;
+    std::uint32_t* mine = thread_count_.data() + t * n_slots;
+    for (std::size_t i = b; i < e; ++i) ++mine[cell_of_[i]];
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < n_slots; ++c) {
+      std::uint32_t total = 0;
+      for (std::size_t u = 0; u < n_threads; ++u) total += thread_count_[u * n_slots + c];
+      count_[c] = total;
+    }
+#pragma omp single
+    {
+      std::uint32_t running = 0;
+      for (std::size_t c = 0; c < n_slots; ++c) {
+        start_[c] = running;
+        running += count_[c];
+      }
+    }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < n_slots; ++c) {
+      std::uint32_t next = start_[c];
+      for (std::size_t u = 0; u < n_threads; ++u) {
+        const std::uint32_t k = thread_count_[u * n_slots + c];
+        thread_count_[u * n_slots + c] = next;
+        next += k;
+      }
+    }
+    for (std::size_t i = b; i < e; ++i) order_[mine[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+#pragma omp barrier
+#pragma omp for schedule(static) reduction(&& : identity)
+    for (std::size_t k = 0; k < n; ++k) identity = identity && order_[k] == k;
+  }
+
   if (!identity) {
     particles.permute(order_);
     cell_scratch_.resize(n);
+#pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k) cell_scratch_[k] = cell_of_[order_[k]];
     cell_of_.swap(cell_scratch_);
   }
@@ -95,7 +131,8 @@ std::size_t CellGrid::sort(ParticleSet& particles) {
 }
 
 std::size_t CellGrid::bytes() const {
-  return (start_.capacity() + order_.capacity() + count_.capacity()) * sizeof(std::uint32_t) +
+  return (start_.capacity() + order_.capacity() + count_.capacity() + thread_count_.capacity()) *
+             sizeof(std::uint32_t) +
          (cell_of_.capacity() + cell_scratch_.capacity()) * sizeof(std::int32_t);
 }
 

@@ -75,6 +75,8 @@ class CellGrid {
   std::vector<std::uint32_t> start_;  ///< first particle of each cell, size n_cells + 1
   std::vector<std::int32_t> cell_of_, cell_scratch_;
   std::vector<std::uint32_t> order_, count_;
+  /// Per thread and cell: the thread's particle count, then where its next particle goes.
+  std::vector<std::uint32_t> thread_count_;
 };
 
 }  // namespace geohazard::sph

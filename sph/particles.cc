@@ -90,7 +90,10 @@ void ParticleSet::permute(const std::vector<std::uint32_t>& order) {
   }
   for (auto* v : {&kind_, &material_, &id_}) {
     scratch_int_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) scratch_int_[i] = (*v)[order[i]];
+    const std::int32_t* src = v->data();
+    std::int32_t* dst = scratch_int_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) dst[i] = src[order[i]];
     v->swap(scratch_int_);
   }
 }

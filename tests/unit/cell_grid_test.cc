@@ -186,23 +186,31 @@ TEST(CellGrid, ResortAfterMotionKeepsIdsWithPositions) {
 }
 
 TEST(CellGrid, StableAgainstThePreviousOrder) {
+  // Each thread sorts a block of the particles: with 1, 2 and 3 threads (blocks of unequal
+  // size, each cell's particles spread over all of them) the order inside a cell is the
+  // previous one.
   const int dim = 2;
-  ParticleSet ps = random_particles(dim, box2, 1000, 3u);
-  // A reversed starting order: the sort must keep that order inside each cell.
-  std::vector<std::uint32_t> reverse(ps.size());
-  for (std::size_t k = 0; k < ps.size(); ++k)
-    reverse[k] = static_cast<std::uint32_t>(ps.size() - 1 - k);
-  ps.permute(reverse);
-  CellGrid grid;
-  grid.setup(dim, box2.lower, box2.upper, box2.cell);
-  grid.sort(ps);
-  for (std::size_t k = 0; k + 1 < ps.size(); ++k) {
-    const bool same_bucket =
-        k + 1 < ps.n_active() ? grid.cell_of(k) == grid.cell_of(k + 1) : k >= ps.n_active();
-    if (same_bucket) {
-      EXPECT_GT(ps.id()[k], ps.id()[k + 1]) << k;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    ParticleSet ps = random_particles(dim, box2, 1000, 3u);
+    // A reversed starting order: the sort must keep that order inside each cell.
+    std::vector<std::uint32_t> reverse(ps.size());
+    for (std::size_t k = 0; k < ps.size(); ++k)
+      reverse[k] = static_cast<std::uint32_t>(ps.size() - 1 - k);
+    ps.permute(reverse);
+    CellGrid grid;
+    grid.setup(dim, box2.lower, box2.upper, box2.cell);
+    grid.sort(ps);
+    for (std::size_t k = 0; k + 1 < ps.size(); ++k) {
+      const bool same_bucket =
+          k + 1 < ps.n_active() ? grid.cell_of(k) == grid.cell_of(k + 1) : k >= ps.n_active();
+      if (same_bucket) {
+        EXPECT_GT(ps.id()[k], ps.id()[k + 1]) << "particle " << k << ", " << threads << " threads";
+      }
     }
   }
+  omp_set_num_threads(saved);
 }
 
 TEST(CellGrid, SortIsDeterministicAndThreadCountIndependent) {
