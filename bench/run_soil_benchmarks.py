@@ -17,6 +17,12 @@ Examples:
   bench/run_soil_benchmarks.py                    # the benchmark (a few minutes, idle machine)
   bench/run_soil_benchmarks.py --quick            # 40k only, 50 steps, 1 thread: the harness
   bench/run_soil_benchmarks.py --threads 1 --binary build-c/pipelines/geohazard
+  bench/run_soil_benchmarks.py --repeat 1         # each pair once (faster, noisier)
+
+Each soil run is followed by its water run, and the pair is repeated (--repeat, default 3); the
+fastest run of each is kept. On a shared virtual machine a single run of either varies by 20 %
+and more from one minute to the next, and the interleaving puts the two halves of a ratio
+under the same conditions.
 
 Wall times are only meaningful on an otherwise idle machine: each row records the CPU load of
 other processes during the run ('other load'), as run_benchmarks.py does.
@@ -50,6 +56,15 @@ def run(binary, workdir, scene, material, dp, steps, threads):
     return row
 
 
+def fastest(tries):
+    """The run with the highest rate among those that succeeded (else the first), with the
+    number of runs it was chosen from."""
+    done = [r for r in tries if rb.succeeded(r)]
+    best = max(done, key=lambda r: r["particle-steps per second"]) if done else tries[0]
+    best["repeats"] = len(tries)
+    return best
+
+
 def section(rows, args, started, pairs):
     out = [BEGIN, "", "## SPH soil: the Bui et al. (2008) collapse against water", ""]
     out.append("Written by `bench/run_soil_benchmarks.py` on %s; binary `%s`, git revision %s; "
@@ -64,9 +79,11 @@ def section(rows, args, started, pairs):
         "scene of the section above, at the spacing that gives the same particle count. Both "
         "write no files inside the loop. The rate is particles (moving and wall) times steps over "
         "the time loop's wall time less its output time, as in the water section; on 2 threads "
-        "it is wall-clock time. 'Other load' is the CPU other processes took during the run, in "
+        "it is wall-clock time. Each soil run was followed by its water run, %d times over; "
+        "the fastest run of each is shown. 'Other load' is the CPU other processes took during "
+        "the run, in "
         "cores: figures with more than %.1f core of other load were measured on a shared "
-        "machine and are slower than an idle one would give." % rb.BUSY_WARNING)
+        "machine and are slower than an idle one would give." % (args.repeat, rb.BUSY_WARNING))
     out.append("")
     out.append("| material | dp [m] | particles | threads | steps | loop [s] | "
                "particle-steps/s | cost per particle-step [ns] | other load [cores] |")
@@ -120,7 +137,11 @@ def main():
     p.add_argument("--quick", action="store_true", help="40k only, 50 steps, 1 thread")
     p.add_argument("--markdown", default=rb.DEFAULT_MARKDOWN)
     p.add_argument("--csv", default=DEFAULT_CSV)
+    p.add_argument("--repeat", type=int, default=3,
+                   help="soil/water pairs per case, interleaved; the fastest of each is kept")
     args = p.parse_args()
+    if args.repeat < 1:
+        p.error("--repeat must be at least 1")
     threads = [int(t) for t in args.threads.split(",")]
     levels = LEVELS
     if args.quick:
@@ -130,8 +151,13 @@ def main():
     with tempfile.TemporaryDirectory(prefix="geohazard-soil-bench-") as work:
         for label, dp_soil, dp_water, steps in levels:
             for T in threads:
-                soil = run(args.binary, work, SOIL_SCENE, "soil", dp_soil, steps, T)
-                water = run(args.binary, work, WATER_SCENE, "water", dp_water, steps, T)
+                tries = {"soil": [], "water": []}
+                for _ in range(args.repeat):
+                    tries["soil"].append(run(args.binary, work, SOIL_SCENE, "soil", dp_soil,
+                                             steps, T))
+                    tries["water"].append(run(args.binary, work, WATER_SCENE, "water", dp_water,
+                                              steps, T))
+                soil, water = (fastest(tries[m]) for m in ("soil", "water"))
                 rows += [soil, water]
                 pairs.append((label, T, soil if rb.succeeded(soil) else None,
                               water if rb.succeeded(water) else None))
