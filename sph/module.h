@@ -72,6 +72,8 @@ class Module {
   virtual nlohmann::json report() const = 0;
   /// Speed above which the module's assumptions break (runaway watch) [m/s].
   virtual double speed_limit() const = 0;
+  /// Bytes of the module's own per-particle work arrays (beyond the particle fields).
+  virtual std::size_t bytes() const { return 0; }
 };
 
 /// Declares the keys of every registered module.

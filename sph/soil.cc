@@ -314,6 +314,11 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   plastic_updates_ = std::max(plastic_updates_, plastic);
 }
 
+std::size_t SoilModule::bytes() const {
+  return has_artificial_stress_.capacity() + has_image_.capacity() +
+         (pair_record_.capacity() + volume_.capacity()) * sizeof(double);
+}
+
 double SoilModule::stable_time_step(const ParticleSet& ps) const {
   const std::size_t n = ps.n_active();
   const int dim = ps.dim();

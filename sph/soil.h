@@ -47,6 +47,7 @@ class SoilModule : public Module {
   double stable_time_step(const ParticleSet& particles) const override;
   nlohmann::json report() const override;
   double speed_limit() const override { return c_p_; }
+  std::size_t bytes() const override;
 
   double density() const { return rho0_; }
   /// P-wave speed c_p = sqrt((K + 4G/3) / rho_0) [m/s].

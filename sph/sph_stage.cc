@@ -512,8 +512,9 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
   const double compute = std::max(result.wall_seconds - result.output_seconds, 1e-12);
   result.particle_steps_per_second =
       double(result.steps) * double(result.n_fluid + result.n_wall) / compute;
-  result.bytes_per_particle =
-      double(particles_.bytes() + grid_.bytes() + neighbours_.bytes()) / double(std::max<std::size_t>(particles_.size(), 1));
+  std::size_t bytes = particles_.bytes() + grid_.bytes() + neighbours_.bytes();
+  for (const auto& m : modules_) bytes += m->bytes();
+  result.bytes_per_particle = double(bytes) / double(std::max<std::size_t>(particles_.size(), 1));
   return result;
 }
 
