@@ -267,6 +267,11 @@ void Geostatic::solve() {
     ml.set("null space: type", "pre-computed");
     ml.set("null space: dimension", 3);
     ml.set("null space: vectors", null_space.data());
+    // Energy-minimising prolongators (Sala & Tuminaro 2008) in place of the fixed damping of
+    // smoothed aggregation: on the dumpsite (degree 2) the CG iterations grow as 47 / 65 / 81 / 97
+    // from 2e4 to 1.3e6 DoFs, against 48 / 68 / 89 / 131; the set-up costs more (6.3 -> 9.8 s
+    // on 2 ranks at 1.3e6 DoFs), CG much less (28.4 -> 18.8 s).
+    ml.set("energy minimization: enable", true);
     TrilinosWrappers::PreconditionAMG amg;
     amg.initialize(system_matrix_, ml);
     summary_.amg_seconds = seconds_since(t0);
