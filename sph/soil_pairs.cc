@@ -145,7 +145,8 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
   const std::int32_t* kind = ps.kind();
 #if defined(__AVX2__)
   // The 2D sum reads the volumes V_j = m_j / rho_j, divided once per particle, not per pair.
-  if (std::is_same_v<K, WendlandC2<2>> && !slip) {
+  const bool volumes = std::is_same_v<K, WendlandC2<2>> && !slip;
+  if (volumes) {
     volume_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < n; ++j) volume_[j] = m[j] / rho[j];
@@ -163,7 +164,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
 #if defined(__AVX2__)
     // 2D, Wendland C2, walls at rest (no slip): four neighbours at a time (see momentum_with).
     if constexpr (std::is_same_v<K, WendlandC2<2>>) {
-      if (!slip) {
+      if (volumes) {
         using simd::broadcast;
         const __m256d xi0 = broadcast(x[2 * i]), xi1 = broadcast(x[2 * i + 1]),
                       vi0 = broadcast(v[2 * i]), vi1 = broadcast(v[2 * i + 1]);
