@@ -27,9 +27,11 @@ add_library(geohazard_pipelines
   verify/case_runner.cc
   verify/dam_break.cc
   verify/hydrostatic.cc
+  verify/hydrostatic_ground.cc
   verify/k0_column.cc
   verify/bui_collapse.cc
   verify/vertical_cut.cc
+  verify/soil_incline.cc
   element_test.cc
   verify/geostatic.cc
   verify/slope_stability.cc

@@ -5,6 +5,7 @@ add_library(geohazard_sph
   modules.cc
   neighbour_list.cc
   particles.cc
+  polyline.cc
   probes.cc
   soil.cc
   soil_pairs.cc

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -32,6 +34,105 @@ Box to_box(const std::vector<double>& t, int dim, const std::string& file, const
 }
 }  // namespace
 
+namespace {
+/// Is x behind a walled tank face, where the tank's own wall particles stand?
+bool behind_walled_face(const TankGeometry& g, const double* x) {
+  bool behind = false;
+  for (int d = 0; d < g.dim; ++d) {
+    behind |= g.walled[2 * d] && x[d] < g.tank.lower[d];
+    behind |= g.walled[2 * d + 1] && x[d] > g.tank.upper[d];
+  }
+  return behind;
+}
+
+/// The wall particles of the wall lines on the particle lattice: every lattice point (inside the
+/// tank, or past an open face) that lies behind a line within wall_layers spacings of it.
+void lattice_line_walls(TankGeometry& g, double dp) {
+  const double band = g.wall_layers * dp;
+  std::set<std::pair<long, long>> taken;
+  for (std::size_t k = 0; k < g.wall_lines.size(); ++k) {
+    const Polyline& line = g.wall_lines[k];
+    long lo[2], hi[2];
+    for (int d = 0; d < 2; ++d) {
+      double a = 1e300, b = -1e300;
+      for (const auto& p : line.points) {
+        a = std::min(a, p[d]);
+        b = std::max(b, p[d]);
+      }
+      lo[d] = static_cast<long>(std::floor((a - band - g.tank.lower[d]) / dp)) - 1;
+      hi[d] = static_cast<long>(std::ceil((b + band - g.tank.lower[d]) / dp)) + 1;
+    }
+    for (long j = lo[1]; j <= hi[1]; ++j)
+      for (long i = lo[0]; i <= hi[0]; ++i) {
+        const double x[3] = {g.tank.lower[0] + (i + 0.5) * dp, g.tank.lower[1] + (j + 0.5) * dp, 0};
+        if (behind_walled_face(g, x) || taken.count({i, j})) continue;
+        const double s = closest_point(line, {x[0], x[1]}).signed_distance;
+        if (s >= 0 || s < -band) continue;
+        taken.emplace(i, j);
+        g.line_walls.push_back({{x[0], x[1], 0.0}, static_cast<int>(k)});
+      }
+  }
+}
+
+/// Reads geometry.wall_lines and geometry.fluid_polygons and generates the wall particles of the
+/// wall lines, so that a line too sharp for its wall band is an input error before any output.
+void read_polylines(const core::Parameters& prm, TankGeometry& g, double dp) {
+  const std::string& file = prm.source_file();
+  const bool layered = prm.text("geometry.wall_line_particles") == "layers";
+  g.line_clearance = layered ? 0.5 * dp : 0.0;
+  for (const char* key : {"geometry.wall_lines", "geometry.fluid_polygons"}) {
+    const bool walls = std::string(key) == "geometry.wall_lines";
+    const auto tuples = prm.tuples(key);
+    if (!tuples.empty() && g.dim != 2)
+      throw core::InputError(file, key, "polylines exist only in 2D scenes");
+    for (std::size_t k = 0; k < tuples.size(); ++k) {
+      const std::string which = "polyline " + std::to_string(k + 1) + ": ";
+      Polyline line;
+      try {
+        line = make_polyline(tuples[k]);
+      } catch (const std::invalid_argument& e) {
+        throw core::InputError(file, key, which + e.what());
+      }
+      if (!walls) {
+        if (!line.closed)
+          throw core::InputError(file, key, which + "a fluid polygon must be closed (repeat its "
+                                                    "first point at the end)");
+        for (const auto& p : line.points)
+          for (int d = 0; d < 2; ++d)
+            if (p[d] < g.tank.lower[d] - 1e-12 || p[d] > g.tank.upper[d] + 1e-12)
+              throw core::InputError(file, key, which + "the polygon lies outside the tank");
+        g.fluid_polygons.push_back(std::move(line));
+        continue;
+      }
+      if (layered) {
+        std::vector<Point2> particles;
+        try {
+          particles = wall_particles(line, dp, g.wall_layers);
+        } catch (const std::invalid_argument& e) {
+          throw core::InputError(file, key, which + e.what());
+        }
+        for (const auto& p : particles) {
+          const double x[3] = {p[0], p[1], 0.0};
+          if (!behind_walled_face(g, x)) g.line_walls.push_back({{p[0], p[1], 0.0}, int(k)});
+        }
+      }
+      g.wall_lines.push_back(std::move(line));
+    }
+  }
+  if (!layered) lattice_line_walls(g, dp);
+}
+
+/// Is the lattice point x clear of the wall lines: on their fluid side, at least the clearance
+/// away?
+bool clear_of_wall_lines(const TankGeometry& g, const double* x) {
+  for (const auto& line : g.wall_lines) {
+    const double s = closest_point(line, {x[0], x[1]}).signed_distance;
+    if (g.line_clearance > 0 ? s < g.line_clearance * (1 - 1e-9) : s < 0) return false;
+  }
+  return true;
+}
+}  // namespace
+
 void declare_geometry_parameters(core::ParameterSchema& s) {
   s.add_tuples(section, "tank", "0,0,4,3", 0, "m",
                "inner faces of the tank walls: x0,y0,x1,y1 in 2D, x0,y0,z0,x1,y1,z1 in 3D");
@@ -44,6 +145,21 @@ void declare_geometry_parameters(core::ParameterSchema& s) {
                   "initial fluid pressure: rho g depth below the top of each block, or zero");
   s.add_integer(section, "wall_layers", 0, 0, 10,
                 "dummy particle layers behind each wall; 0 takes ceil(kernel support / dp)");
+  s.add_tuples(section, "wall_lines", "", 0, "m",
+               "2D walls of any shape: ';'-separated polylines x0,z0,x1,z1,... (closed when the "
+               "last point repeats the first), with wall_layers layers of wall particles on the "
+               "right of the direction of travel: a ground line runs from left to right, a closed "
+               "line run counterclockwise holds the fluid inside");
+  s.add_selection(section, "wall_line_particles", "lattice", "lattice|layers",
+                  "wall particles of the wall lines: lattice (the lattice points of the fluid "
+                  "within wall_layers spacings behind the line, so that lattice-filled bodies "
+                  "meet their walls at one spacing, as at the tank faces), or layers (offset "
+                  "curves at (k + 1/2) dp behind the line, resampled at dp: a smooth surface, "
+                  "with the fluid kept dp/2 clear of the line)");
+  s.add_tuples(section, "fluid_polygons", "", 0, "m",
+               "2D fluid regions beside the blocks: ';'-separated closed polygons "
+               "x0,z0,x1,z1,...,x0,z0, filled on the lattice of the blocks; a lattice point on an "
+               "edge shared by two polygons belongs to one of them");
   s.add_real(section, "open_margin", 0.5, 0, 100, "-",
              "the domain extends past each open tank face by this fraction of the tank size "
              "there; particles leaving the domain are removed");
@@ -87,6 +203,7 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
     core::Log::warning("geometry.wall_layers: " + std::to_string(g.wall_layers) +
                        " layers are thinner than the kernel support; wall particles near the "
                        "fluid have truncated kernels");
+  read_polylines(prm, g, dp);
   for (const auto& t : prm.tuples("geometry.fluid")) {
     Box b = to_box(t, dim, file, "geometry.fluid");
     for (int d = 0; d < dim; ++d)
@@ -94,8 +211,9 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
         throw core::InputError(file, "geometry.fluid", "fluid block lies outside the tank");
     g.fluid.push_back(b);
   }
-  if (g.fluid.empty())
-    throw core::InputError(file, "geometry.fluid", "the scene has no fluid block (empty domain)");
+  if (g.fluid.empty() && g.fluid_polygons.empty())
+    throw core::InputError(file, "geometry.fluid",
+                           "the scene has no fluid block or polygon (empty domain)");
   g.hydrostatic = prm.text("geometry.initial_pressure") == "hydrostatic";
   const double margin = prm.real("geometry.open_margin");
   for (int d = 0; d < dim; ++d) {
@@ -104,6 +222,14 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
     g.domain.lower[d] = g.tank.lower[d] - (g.walled[2 * d] ? wall : margin * size + wall);
     g.domain.upper[d] = g.tank.upper[d] + (g.walled[2 * d + 1] ? wall : margin * size + wall);
   }
+  for (std::size_t k = 0; k < g.line_walls.size(); ++k)
+    for (int d = 0; d < dim; ++d)
+      if (!(g.line_walls[k].x[d] > g.domain.lower[d] && g.line_walls[k].x[d] < g.domain.upper[d])) {
+        std::ostringstream m;
+        m << "polyline " << g.line_walls[k].line + 1 << ": its wall layers reach outside the "
+          << "domain (the tank plus geometry.open_margin past its open faces)";
+        throw core::InputError(file, "geometry.wall_lines", m.str());
+      }
   return g;
 }
 
@@ -117,22 +243,40 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
   const bool with_pressure = ps.has(Field::pressure);
   double deepest = 0;
 
-  // Fluid: lattice points inside a block; a point inside several blocks is made once.
+  // Fluid: lattice points inside a block or polygon and clear of the wall lines; a point inside
+  // several blocks is made once. The hydrostatic depth is taken below the top of the block, or
+  // of the polygon's highest vertex.
+  auto add_fluid = [&](const double* x, double top, double height) {
+    const std::size_t p = ps.add(x, Kind::fluid, 0, mass, rho0);
+    deepest = std::max(deepest, height);
+    if (with_pressure && g.hydrostatic) ps.data(Field::pressure)[p] = rho0 * gravity * (top - x[dim - 1]);
+  };
   for (long k = 0; k < (dim == 3 ? n[2] : 1); ++k)
     for (long j = 0; j < n[1]; ++j)
       for (long i = 0; i < n[0]; ++i) {
         const long idx[3] = {i, j, k};
         double x[3] = {0, 0, 0};
         for (int d = 0; d < dim; ++d) x[d] = g.tank.lower[d] + (idx[d] + 0.5) * dp;
+        if (!g.wall_lines.empty() && !clear_of_wall_lines(g, x)) continue;
+        bool added = false;
         for (const auto& b : g.fluid) {
           bool inside = true;
           for (int d = 0; d < dim; ++d) inside = inside && x[d] > b.lower[d] && x[d] < b.upper[d];
           if (!inside) continue;
-          const std::size_t p = ps.add(x, Kind::fluid, 0, mass, rho0);
-          const double depth = b.upper[dim - 1] - x[dim - 1];
-          deepest = std::max(deepest, b.upper[dim - 1] - b.lower[dim - 1]);
-          if (with_pressure && g.hydrostatic) ps.data(Field::pressure)[p] = rho0 * gravity * depth;
+          add_fluid(x, b.upper[dim - 1], b.upper[dim - 1] - b.lower[dim - 1]);
+          added = true;
           break;
+        }
+        for (std::size_t q = 0; q < g.fluid_polygons.size() && !added; ++q) {
+          const Polyline& polygon = g.fluid_polygons[q];
+          if (!inside(polygon, {x[0], x[1]})) continue;
+          double top = -1e300, bottom = 1e300;
+          for (const auto& v : polygon.points) {
+            top = std::max(top, v[1]);
+            bottom = std::min(bottom, v[1]);
+          }
+          add_fluid(x, top, top - bottom);
+          added = true;
         }
       }
 
@@ -156,22 +300,45 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
         for (int d = 0; d < dim; ++d) x[d] = g.tank.lower[d] + (idx[d] + 0.5) * dp;
         ps.add(x, Kind::wall, 0, mass, rho0);
       }
+  for (const auto& w : g.line_walls) ps.add(w.x.data(), Kind::wall, 0, mass, rho0);
   return deepest;
 }
 
 void fill_wall_fields(const TankGeometry& g, ParticleSet& ps) {
   const int dim = g.dim;
   const double* x = ps.data(Field::position);
-  double* n = ps.has(Field::wall_normal) ? ps.data(Field::wall_normal) : nullptr;
+  double* mirror = ps.has(Field::wall_mirror) ? ps.data(Field::wall_mirror) : nullptr;
   double* image = ps.has(Field::wall_image) ? ps.data(Field::wall_image) : nullptr;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind()[i] != Kind::wall) continue;
+    double M[6] = {1, 1, 1, 0, 0, 0};
+    double xi[3] = {0, 0, 0};
+    bool behind_face = false;
     for (int d = 0; d < dim; ++d) {
       const double xd = x[dim * i + d], lo = g.tank.lower[d], hi = g.tank.upper[d];
       const int side = xd < lo ? 1 : xd > hi ? -1 : 0;  // behind the lower / upper face
-      if (n) n[dim * i + d] = side;
-      if (image) image[dim * i + d] = side > 0 ? 2 * lo - xd : side < 0 ? 2 * hi - xd : xd;
+      behind_face |= side != 0;
+      M[d] = side != 0 ? -1.0 : 1.0;
+      xi[d] = side > 0 ? 2 * lo - xd : side < 0 ? 2 * hi - xd : xd;
     }
+    if (!behind_face && !g.wall_lines.empty()) {
+      // A particle of a wall line: its image and mirror in the nearest line.
+      WallImage best;
+      best.distance = 1e300;
+      for (const auto& line : g.wall_lines) {
+        const WallImage w = wall_image(line, {x[dim * i], x[dim * i + 1]});
+        if (w.distance < best.distance) best = w;
+      }
+      xi[0] = best.image[0];
+      xi[1] = best.image[1];
+      M[0] = best.mirror[0];
+      M[1] = best.mirror[1];
+      M[3] = best.mirror[2];
+    }
+    if (mirror)
+      for (int c = 0; c < 6; ++c) mirror[6 * i + c] = M[c];
+    if (image)
+      for (int d = 0; d < dim; ++d) image[dim * i + d] = xi[d];
   }
 }
 

@@ -1,13 +1,15 @@
 #pragma once
 /// Scene geometry of a stand-alone SPH scene: a rectangular tank whose chosen faces carry fixed
-/// dummy-particle walls, and fluid blocks filled on the particle lattice. (Scenes seeded from a
-/// FEM mesh get their particles from the coupling stage instead.)
+/// dummy-particle walls, wall lines of any shape in 2D (ground, obstacles), and fluid blocks and
+/// polygons filled on the particle lattice. (Scenes seeded from a FEM mesh get their particles
+/// from the coupling stage instead.)
 
 #include <array>
 #include <string>
 #include <vector>
 
 #include "sph/particles.h"
+#include "sph/polyline.h"
 
 namespace geohazard::core {
 class ParameterSchema;
@@ -25,6 +27,15 @@ struct TankGeometry {
   Box tank;                      ///< inner faces of the walls [m]
   std::array<bool, 6> walled{};  ///< faces: -x, +x, -y, +y, -z, +z (the last axis is vertical)
   std::vector<Box> fluid;        ///< fluid blocks [m]
+  std::vector<Polyline> fluid_polygons;  ///< closed fluid polygons (2D) [m]
+  std::vector<Polyline> wall_lines;      ///< walls of any shape (2D) [m]
+  /// The wall particles of the wall lines (those behind a walled tank face left out).
+  struct LineWall {
+    std::array<double, 3> x;  ///< position [m]
+    int line;                 ///< index into wall_lines
+  };
+  std::vector<LineWall> line_walls;
+  double line_clearance = 0;  ///< fluid lattice points closer to a wall line are not filled [m]
   int wall_layers = 3;           ///< dummy particle layers behind each wall
   Box domain;                    ///< particles leaving it are removed [m]
   bool hydrostatic = true;       ///< initial pressure rho g depth below each block's top
@@ -36,18 +47,21 @@ void declare_geometry_parameters(core::ParameterSchema& schema);
 /// InputError naming the key.
 TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, double support);
 
-/// Fills particles: fluid on the lattice x = tank.lower + (i + 1/2) dp, walls behind the walled
-/// faces; mass = rho0 dp^dim; pressure (if allocated) hydrostatic for rest density rho0 [kg/m3]
-/// and gravity magnitude g [m/s2]. Returns the deepest fluid column [m].
+/// Fills particles: fluid on the lattice x = tank.lower + (i + 1/2) dp inside the blocks and
+/// polygons and clear of the wall lines (on their fluid side, at least dp/2 away), walls behind
+/// the walled faces and along the wall lines; mass = rho0 dp^dim; pressure (if allocated)
+/// hydrostatic for rest density rho0 [kg/m3] and gravity magnitude g [m/s2], below the top of
+/// each block or the highest vertex of each polygon. Returns the deepest fluid column [m].
 double fill_particles(const TankGeometry& geometry, double dp, double rho0, double g,
                       ParticleSet& particles);
 
 /// Writes the wall fields the particles carry, for every wall particle:
-/// - Field::wall_normal: the sum of the inward unit normals of the tank faces the particle lies
-///   behind (components -1, 0, 1; a corner particle has two or three non-zero components, one
-///   per face);
-/// - Field::wall_image: its mirror image in those faces (x_d -> 2 f_d - x_d on each such face
-///   f_d), a point inside the tank; on the initial lattice a fluid lattice point.
+/// - behind tank faces: Field::wall_mirror diag(r) with r_d = -1 on each axis whose face the
+///   particle lies behind (a corner particle has two or three), and Field::wall_image its mirror
+///   image in those faces (x_d -> 2 f_d - x_d), a point inside the tank; on the initial lattice
+///   a fluid lattice point;
+/// - along a wall line (the nearest, if several): the image 2 p - x through the closest point p
+///   of the line and its mirror (sph/polyline.h: wall_image).
 void fill_wall_fields(const TankGeometry& geometry, ParticleSet& particles);
 
 }  // namespace geohazard::sph

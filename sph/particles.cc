@@ -21,7 +21,7 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"velocity_gradient", "1/s", 9, false, false},
     {"kernel_correction", "-", 9, false, false},
     {"artificial_stress", "m2/s2", 6, false, false},
-    {"wall_normal", "-", 0, true, true},
+    {"wall_mirror", "-", 6, true, true},
     {"wall_image", "m", 0, true, true},
 }};
 }  // namespace

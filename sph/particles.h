@@ -29,8 +29,10 @@ enum class Field : int {
   velocity_gradient,  ///< dv_a/dx_b [1/s], 9 components row-major, of the last configuration pass
   kernel_correction,  ///< kernel-gradient correction matrix L_i [-], 9 components row-major
   artificial_stress,  ///< artificial stress R_i [m2/s2] (Gray et al. 2001), 6 components
-  wall_normal,    ///< inward normals of the tank faces a wall particle lies behind, summed [-]
-  wall_image,     ///< mirror image of a wall particle in the tank faces it lies behind [m]
+  wall_mirror,    ///< the orthogonal reflection M a wall particle's image is taken with, 6
+                  ///< components (symmetric): diag(+-1) behind tank faces, I - 2 n n^T behind a
+                  ///< wall line, -I behind a corner [-]
+  wall_image,     ///< mirror image of a wall particle in the wall behind which it lies [m]
   count
 };
 

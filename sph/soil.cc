@@ -183,7 +183,7 @@ std::vector<Field> SoilModule::fields() const {
   std::vector<Field> f{Field::pressure,          Field::acceleration,
                        Field::density_rate,      Field::stress,
                        Field::plastic_strain,    Field::volumetric_plastic_strain,
-                       Field::velocity_gradient, Field::wall_normal};
+                       Field::velocity_gradient, Field::wall_mirror};
   if (kernel_correction_) f.push_back(Field::kernel_correction);
   if (artificial_stress_) f.push_back(Field::artificial_stress);
   if (wall_ != Wall::no_slip) {

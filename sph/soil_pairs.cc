@@ -16,22 +16,34 @@ namespace {
 /// Index of tensor component (a, b) in the 6-vector xx, yy, zz, xy, yz, xz.
 constexpr int voigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
 
+/// Component (a, b) of the mirror of wall particle j (Field::wall_mirror, 6 per particle).
+inline double mirror_ab(const double* mirror, std::size_t j, int a, int b) {
+  return mirror[6 * j + voigt[a][b]];
+}
+
 /// v_i - v_j for a soil neighbour. A wall particle j lends the velocity v_w,j: on a no-slip
 /// wall zero (the wall at rest), on a free-slip or friction wall the soil velocity at its mirror
-/// image with the normal components reversed (SoilModule::wall_image_velocities), so that the
-/// wall is a plane of symmetry of the velocity field. A slip wall particle without soil near its
-/// image (image_j false) drops out of the tangential gradient: only the components normal to
-/// the faces it lies behind count, n_jd^2 v_id with n_j one +-1 per such axis-aligned face.
+/// image, mirrored (SoilModule::wall_image_velocities), so that the wall is a plane of symmetry
+/// of the velocity field. A slip wall particle without soil near its image (image_j false) drops
+/// out of the tangential gradient: only the part normal to the wall counts, P_j v_i with the
+/// projector P_j = (I - M_j) / 2 of its mirror M_j (n n^T behind a face, I behind a corner).
 template <int D>
-inline void relative_velocity(const double* v, const double* v_wall, const double* normal,
+inline void relative_velocity(const double* v, const double* v_wall, const double* mirror,
                               const unsigned char* image, std::size_t i, std::size_t j,
                               bool wall_j, bool slip, double* dv) {
   for (int d = 0; d < D; ++d) {
-    const double n2 = normal[D * j + d] * normal[D * j + d];
-    dv[d] = !wall_j    ? v[D * i + d] - v[D * j + d]
-            : !slip    ? v[D * i + d]
-            : image[j] ? v[D * i + d] - v_wall[D * j + d]
-                       : n2 * v[D * i + d];
+    if (!wall_j) {
+      dv[d] = v[D * i + d] - v[D * j + d];
+    } else if (!slip) {
+      dv[d] = v[D * i + d];
+    } else if (image[j]) {
+      dv[d] = v[D * i + d] - v_wall[D * j + d];
+    } else {
+      double pv = 0;
+      for (int b = 0; b < D; ++b)
+        pv += 0.5 * ((d == b ? 1.0 : 0.0) - mirror_ab(mirror, j, d, b)) * v[D * i + b];
+      dv[d] = pv;
+    }
   }
 }
 }  // namespace
@@ -43,7 +55,7 @@ void SoilModule::wall_image_velocities(ParticleSet& ps, const NeighbourList& nl,
   const double* x = ps.data(Field::position);
   const double* v = ps.data(Field::velocity);
   const double* image = ps.data(Field::wall_image);
-  const double* normal = ps.data(Field::wall_normal);
+  const double* mirror = ps.data(Field::wall_mirror);
   double* vw = ps.data(Field::wall_velocity);
   const std::int32_t* kind = ps.kind();
   has_image_.resize(n);
@@ -77,8 +89,9 @@ void SoilModule::wall_image_velocities(ParticleSet& ps, const NeighbourList& nl,
     const double total = sum_n > 0 ? sum_n : sum_w;
     const double* sum_v = sum_n > 0 ? vn : vf;
     for (int d = 0; d < D; ++d) {
-      const double reflect = normal[D * i + d] != 0 ? -1.0 : 1.0;
-      vw[D * i + d] = total > 0 ? reflect * sum_v[d] / total : 0.0;
+      double mirrored = 0;
+      for (int b = 0; b < D; ++b) mirrored += mirror_ab(mirror, i, d, b) * sum_v[b];
+      vw[D * i + d] = total > 0 ? mirrored / total : 0.0;
     }
     has[i] = total > 0;
   }
@@ -136,7 +149,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
   const double* m = ps.data(Field::mass);
   const double* rho = ps.data(Field::density);
   const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
-  const double* normal = ps.data(Field::wall_normal);
+  const double* mirror = ps.data(Field::wall_mirror);
   const bool slip = wall_ != Wall::no_slip;
   const double* v_wall = slip ? ps.data(Field::wall_velocity) : nullptr;
   const unsigned char* image = slip ? has_image_.data() : nullptr;
@@ -200,7 +213,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
       const double VF = m[j] / rho[j] * kernel.gradient_factor(std::sqrt(r2));
       const bool wall_j = kind[j] == Kind::wall;
       double dv[D];
-      relative_velocity<D>(v, v_wall, normal, image, i, j, wall_j, slip, dv);
+      relative_velocity<D>(v, v_wall, mirror, image, i, j, wall_j, slip, dv);
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b) g[a][b] -= VF * dv[a] * dx[b];
     }
@@ -238,7 +251,7 @@ void SoilModule::extrapolate_walls(ParticleSet& ps, const NeighbourList& nl, con
   const double* rho = ps.data(Field::density);
   double* s = ps.data(Field::stress);
   double* p = ps.data(Field::pressure);
-  const double* normal = ps.data(Field::wall_normal);
+  const double* mirror = ps.data(Field::wall_mirror);
   const std::int32_t* kind = ps.kind();
   const double* gravity = env_.gravity.data();
   const bool slip = wall_ != Wall::no_slip;
@@ -277,14 +290,21 @@ void SoilModule::extrapolate_walls(ParticleSet& ps, const NeighbourList& nl, con
       s[6 * i + c] = std::min(s[6 * i + c] + ratio * delta, 0.0);
     }
     if (slip) {
-      // Mirror the stress in the faces the particle lies behind, sigma_ab -> r_a r_b sigma_ab
-      // with r = -1 on a face normal: the shear traction on the wall vanishes (free slip; the
-      // friction law adds its own traction).
-      double r[3] = {1, 1, 1};
-      for (int d = 0; d < D; ++d) r[d] = normal[D * i + d] != 0 ? -1.0 : 1.0;
-      s[6 * i + 3] *= r[0] * r[1];
-      s[6 * i + 4] *= r[1] * r[2];
-      s[6 * i + 5] *= r[0] * r[2];
+      // Mirror the stress, sigma -> M sigma M^T with the wall particle's mirror M: the shear
+      // traction on the wall vanishes (free slip; the friction law adds its own traction).
+      double t[3][3], out[3][3];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) t[a][b] = s[6 * i + voigt[a][b]];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          double sum = 0;
+          for (int c = 0; c < 3; ++c)
+            for (int e = 0; e < 3; ++e)
+              sum += mirror_ab(mirror, i, a, c) * t[c][e] * mirror_ab(mirror, i, e, b);
+          out[a][b] = sum;
+        }
+      for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) s[6 * i + voigt[a][b]] = out[a][b];
     }
     p[i] = -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
   }
@@ -379,7 +399,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const double* R = artificial_stress_ ? ps.data(Field::artificial_stress) : nullptr;
   const unsigned char* has_r = artificial_stress_ ? has_artificial_stress_.data() : nullptr;
   const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
-  const double* normal = ps.data(Field::wall_normal);
+  const double* mirror = ps.data(Field::wall_mirror);
   const double* v_wall = wall_ != Wall::no_slip ? ps.data(Field::wall_velocity) : nullptr;
   const unsigned char* image = wall_ != Wall::no_slip ? has_image_.data() : nullptr;
   double* acc = ps.data(Field::acceleration);
@@ -506,7 +526,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       }
       const double rho_j = rho[j], m_j = m[j];
       double dv[D], vx = 0;
-      relative_velocity<D>(v, v_wall, normal, image, i, j, wall_j, slip, dv);
+      relative_velocity<D>(v, v_wall, mirror, image, i, j, wall_j, slip, dv);
       for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
       const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
       const double pi_ij = (-alpha_c * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
@@ -530,9 +550,12 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         f[a2] = m_j * t;
       }
       for (int d = 0; d < D; ++d) a[d] += f[d];
-      // The normal reaction of the walls, for the friction law.
+      // The normal reaction of the walls, for the friction law: P_j f with the projector
+      // P_j = (I - M_j) / 2 onto the wall normals of j.
       if (wall_j && friction)
-        for (int d = 0; d < D; ++d) aw[d] += normal[D * j + d] * normal[D * j + d] * f[d];
+        for (int d = 0; d < D; ++d)
+          for (int b = 0; b < D; ++b)
+            aw[d] += 0.5 * ((d == b ? 1.0 : 0.0) - mirror_ab(mirror, j, d, b)) * f[b];
     }
     if (friction) {
       // Coulomb friction against the slip: |a_t| <= tan(delta) |a_n| with a_n the normal wall

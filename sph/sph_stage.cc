@@ -113,7 +113,7 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
   for (const auto& n : names) modules_.push_back(create_module(n, prm, env_));
   for (const auto& m : modules_)
     for (Field f : m->fields()) particles_.require(f);
-  if (particles_.has(Field::wall_normal) || particles_.has(Field::wall_image))
+  if (particles_.has(Field::wall_mirror) || particles_.has(Field::wall_image))
     fill_wall_fields(geometry_, particles_);
   speed_limit_ = 1e300;
   for (const auto& m : modules_) speed_limit_ = std::min(speed_limit_, m->speed_limit());

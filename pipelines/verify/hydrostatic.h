@@ -2,6 +2,8 @@
 /// Hydrostatic tank: after settling, the pressure of every fluid particle below the top two
 /// particle layers must equal rho_0 g depth.
 
+#include <string>
+
 #include "pipelines/verify/verification.h"
 
 namespace geohazard::pipelines {
@@ -16,5 +18,18 @@ struct HydrostaticLevel {
 
 /// Runs level k (dp = 0.05 m / 2^k).
 HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level);
+
+/// Water at rest over ground of any shape (hydrostatic_ground.cc): the error is measured below
+/// the settled free surface.
+struct GroundLevel {
+  LevelResult result;      ///< error: max |p - rho g d| / (rho g d) below the top 2 layers
+  double bottom_error = 0; ///< max |p - rho g d| / (rho g H), H the deepest column
+  double surface = 0;      ///< settled free surface: highest fluid particle + dp/2 [m]
+  double max_speed = 0;    ///< at the end [m/s]
+};
+
+/// Runs level k (dp = 0.05 m / 2^k) of scene `name` (hydrostatic-incline, hydrostatic-bowl).
+GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std::string& name,
+                                         int level);
 
 }  // namespace geohazard::pipelines

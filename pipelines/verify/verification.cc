@@ -15,11 +15,13 @@ namespace geohazard::pipelines {
 
 int verify_dam_break(const VerifyOptions& options);
 int verify_hydrostatic(const VerifyOptions& options);
+int verify_hydrostatic_ground(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
 int verify_fem_slope(const VerifyOptions& options);
 int verify_vertical_cut(const VerifyOptions& options);
+int verify_soil_incline(const VerifyOptions& options);
 int verify_fem_charny(const VerifyOptions& options);
 int verify_fem_kozeny(const VerifyOptions& options);
 int verify_fem_gardner(const VerifyOptions& options);
@@ -29,6 +31,8 @@ const std::vector<VerificationCase>& verification_cases() {
       {"dam-break", "Martin & Moyce (1952) and Koshizuka & Oka (1996) front position",
        verify_dam_break},
       {"hydrostatic", "water at rest in a tank: pressure against rho g depth", verify_hydrostatic},
+      {"hydrostatic-ground", "water at rest over a 30 degree incline and in a circular bowl "
+       "(wall lines): pressure against rho g depth", verify_hydrostatic_ground},
       {"k0-column", "elastic soil column under gravity: sigma_v = rho g d, sigma_h = K0 sigma_v",
        verify_k0_column},
       {"fem-k0-column", "FEM: laterally confined elastic column under gravity, stresses against "
@@ -45,6 +49,8 @@ const std::vector<VerificationCase>& verification_cases() {
        "failure line against time, largest surface slope against phi", verify_bui_collapse},
       {"vertical-cut", "undrained clay (phi = 0): a vertical cut stands at 0.8 H_c and fails at "
        "1.2 H_c, H_c = 3.83 c_u / gamma", verify_vertical_cut},
+      {"soil-incline", "soil block on a 30 degree incline (a wall line): slides with g (sin 30 - "
+       "cos 30 tan 20) on a 20 degree base, holds on a 35 degree one", verify_soil_incline},
   };
   return cases;
 }

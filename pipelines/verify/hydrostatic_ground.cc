@@ -1,0 +1,93 @@
+// Hydrostatic water over ground of any shape (a 30 degree incline with a crest, a concave
+// circular bowl): the ground is a wall line, and after settling the pressure of every fluid
+// particle below the top two layers must equal rho_0 g depth under the settled free surface.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/log.h"
+#include "pipelines/scene.h"
+#include "pipelines/verify/hydrostatic.h"
+#include "pipelines/verify/case_runner.h"
+
+namespace geohazard::pipelines {
+
+namespace {
+/// Target of the issue: within 1.5 % below the top two particle layers.
+constexpr double target = 0.015;
+
+}  // namespace
+
+GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std::string& name,
+                                         int level) {
+  const double dp = 0.05 / std::pow(2.0, level);
+  std::ostringstream set_dp;
+  set_dp.precision(17);
+  set_dp << "sph.dp=" << dp;
+  const CaseRun run = run_case(options, options.scenes_dir + "/" + name + ".prm", {set_dp.str()},
+                               name + "-level" + std::to_string(level));
+  const auto& prm = run.scene->parameters();
+  const auto& ps = run.scene->sph_stage()->particles();
+  const double rho0 = prm.real("sph.water.density"), g = prm.real("sph.gravity");
+  const double* x = ps.data(sph::Field::position);
+  const double* p = ps.data(sph::Field::pressure);
+  GroundLevel out;
+  double top = -1e300, bottom = 1e300;
+  for (std::size_t i = 0; i < ps.n_active(); ++i)
+    if (ps.kind()[i] == sph::Kind::fluid) {
+      top = std::max(top, x[2 * i + 1]);
+      bottom = std::min(bottom, x[2 * i + 1]);
+    }
+  out.surface = top + 0.5 * dp;
+  const double H = out.surface - (bottom - 0.5 * dp);
+  double worst = 0, worst_bottom = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double d = out.surface - x[2 * i + 1];
+    if (d < 2.0 * dp) continue;
+    const double exact = rho0 * g * d;
+    worst = std::max(worst, std::abs(p[i] - exact) / exact);
+    worst_bottom = std::max(worst_bottom, std::abs(p[i] - exact) / (rho0 * g * H));
+  }
+  out.result.level = level;
+  out.result.dp = dp;
+  out.result.particles = run.result.n_fluid + run.result.n_wall;
+  out.result.steps = run.result.steps;
+  out.result.wall_seconds = run.result.wall_seconds;
+  out.result.error = worst;
+  out.result.passed = worst <= target;
+  out.bottom_error = worst_bottom;
+  out.max_speed = run.summary.back()[5];
+  return out;
+}
+
+int verify_hydrostatic_ground(const VerifyOptions& options) {
+  int status = 0;
+  for (const std::string name : {"hydrostatic-incline", "hydrostatic-bowl"}) {
+    std::vector<std::vector<double>> rows;
+    bool passed = false;
+    for (int k = 0; k < options.levels; ++k) {
+      const GroundLevel l = run_hydrostatic_ground_level(options, name, k);
+      passed = l.result.passed;
+      rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                      l.result.wall_seconds, l.result.error, l.bottom_error, l.surface,
+                      l.max_speed, l.result.passed ? 1.0 : 0.0});
+      std::ostringstream m;
+      m << "  " << name << " level " << k << ": dp = " << l.result.dp << " m, "
+        << l.result.particles << " particles, " << l.result.steps << " steps, "
+        << l.result.wall_seconds << " s, max local error " << 100 * l.result.error
+        << " %, error / (rho g H) " << 100 * l.bottom_error << " %, surface " << l.surface
+        << " m, max speed " << l.max_speed << " m/s";
+      core::Log::info(m.str());
+    }
+    write_table(options.output_dir + "/" + name + ".csv",
+                {"level", "dp [m]", "particles", "steps", "wall [s]",
+                 "error (max |p - rho g d|/(rho g d), d >= 2 dp)", "max |p - rho g d|/(rho g H)",
+                 "settled surface [m]", "max speed at end [m/s]", "passed"},
+                rows);
+    if (!passed) status = 1;
+  }
+  return status;
+}
+
+}  // namespace geohazard::pipelines
