@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/hdf5_file.h"
 #include "core/log.h"
 #include "core/parameters.h"
 
@@ -122,6 +124,115 @@ void read_polylines(const core::Parameters& prm, TankGeometry& g, double dp) {
   if (!layered) lattice_line_walls(g, dp);
 }
 
+/// Reads and checks geometry.particle_file: positions inside the tank, finite values, datasets of
+/// matching sizes; throws InputError naming the file and the dataset.
+void read_particle_file(const core::Parameters& prm, TankGeometry& g) {
+  const std::string path = prm.text("geometry.particle_file");
+  if (path.empty()) return;
+  auto& f = g.file;
+  f.path = path;
+  const core::Hdf5Reader in(path);
+  if (!in.has("position"))
+    throw core::InputError(path, "position", "dataset 'position' (" + std::to_string(g.dim) +
+                                                 " values per particle [m]) not found");
+  f.x = in.read_real("position");
+  if (f.x.empty() || f.x.size() % g.dim != 0)
+    throw core::InputError(path, "position", "holds " + std::to_string(f.x.size()) +
+                                                 " values, not a positive multiple of the "
+                                                 "dimension " + std::to_string(g.dim));
+  const std::size_t n = f.x.size() / g.dim;
+  auto check = [&](const char* name, const std::vector<double>& v, std::size_t per) {
+    if (v.size() != per * n) {
+      std::ostringstream m;
+      m << "holds " << v.size() << " values; " << n << " particles need " << per * n;
+      throw core::InputError(path, name, m.str());
+    }
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k])) {
+        std::ostringstream m;
+        m << "value " << k << " (particle " << k / per << ") is not finite";
+        throw core::InputError(path, name, m.str());
+      }
+  };
+  check("position", f.x, g.dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < g.dim; ++d)
+      if (f.x[g.dim * i + d] <= g.tank.lower[d] || f.x[g.dim * i + d] >= g.tank.upper[d]) {
+        std::ostringstream m;
+        m << "particle " << i << " lies outside the tank (geometry.tank)";
+        throw core::InputError(path, "position", m.str());
+      }
+  f.material.assign(n, 0);
+  if (in.has("material")) {
+    f.material = in.read_int("material");
+    if (f.material.size() != n)
+      throw core::InputError(path, "material", "holds " + std::to_string(f.material.size()) +
+                                                   " values for " + std::to_string(n) +
+                                                   " particles");
+    for (std::size_t i = 0; i < n; ++i)
+      if (f.material[i] < 0)
+        throw core::InputError(path, "material", "particle " + std::to_string(i) +
+                                                     " has a negative material index");
+  }
+  if (in.has("velocity")) {
+    f.velocity = in.read_real("velocity");
+    check("velocity", f.velocity, g.dim);
+  }
+  if (in.has("pressure")) {
+    f.pressure = in.read_real("pressure");
+    check("pressure", f.pressure, 1);
+  }
+  if (in.has("mass")) {
+    f.mass = in.read_real("mass");
+    check("mass", f.mass, 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(f.mass[i] > 0))
+        throw core::InputError(path, "mass", "particle " + std::to_string(i) +
+                                                 " has a mass that is not positive");
+  }
+}
+
+/// Throws InputError when two moving particles lie closer than dp/2: two sources overlap.
+void check_overlap(const TankGeometry& g, const ParticleSet& ps, double dp,
+                   const std::string& file) {
+  const int dim = g.dim;
+  const double* x = ps.data(Field::position);
+  std::map<std::array<long, 3>, std::vector<std::size_t>> cells;
+  auto cell_of = [&](std::size_t i) {
+    std::array<long, 3> c{{0, 0, 0}};
+    for (int d = 0; d < dim; ++d) c[d] = static_cast<long>(std::floor(x[dim * i + d] / dp));
+    return c;
+  };
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind()[i] == Kind::fluid) cells[cell_of(i)].push_back(i);
+  for (const auto& [c, members] : cells)
+    for (const std::size_t i : members)
+      for (long dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); ++dz)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dx = -1; dx <= 1; ++dx) {
+            const auto it = cells.find({{c[0] + dx, c[1] + dy, c[2] + dz}});
+            if (it == cells.end()) continue;
+            for (const std::size_t j : it->second) {
+              if (j <= i) continue;
+              double r2 = 0;
+              for (int d = 0; d < dim; ++d) {
+                const double e = x[dim * i + d] - x[dim * j + d];
+                r2 += e * e;
+              }
+              if (r2 >= 0.25 * dp * dp) continue;
+              std::ostringstream m;
+              m << "two particle sources overlap: particles at (";
+              for (int d = 0; d < dim; ++d) m << (d ? ", " : "") << x[dim * i + d];
+              m << ") and (";
+              for (int d = 0; d < dim; ++d) m << (d ? ", " : "") << x[dim * j + d];
+              m << ") are closer than dp/2 = " << 0.5 * dp << " m";
+              throw core::InputError(file, g.file.path.empty() ? "geometry.fluid"
+                                                               : "geometry.particle_file",
+                                     m.str());
+            }
+          }
+}
+
 /// Is the lattice point x clear of the wall lines: on their fluid side, at least the clearance
 /// away?
 bool clear_of_wall_lines(const TankGeometry& g, const double* x) {
@@ -160,6 +271,12 @@ void declare_geometry_parameters(core::ParameterSchema& s) {
                "2D fluid regions beside the blocks: ';'-separated closed polygons "
                "x0,z0,x1,z1,...,x0,z0, filled on the lattice of the blocks; a lattice point on an "
                "edge shared by two polygons belongs to one of them");
+  s.add_text(section, "particle_file", "",
+             "HDF5 file of moving particles beside the blocks and polygons (the coupling stage "
+             "writes one): dataset position (dim values per particle [m]), and optionally "
+             "material (integer index), velocity [m/s], pressure [Pa] (water: its density "
+             "follows), mass [kg] (default rho_0 dp^dim) and stress (6 per particle, xx, yy, zz, "
+             "xy, yz, xz [Pa], read by the soil with initial_stress = file)");
   s.add_real(section, "open_margin", 0.5, 0, 100, "-",
              "the domain extends past each open tank face by this fraction of the tank size "
              "there; particles leaving the domain are removed");
@@ -169,6 +286,7 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
   const std::string& file = prm.source_file();
   TankGeometry g;
   g.dim = dim;
+  g.source_file = file;
   const auto tank = prm.tuples("geometry.tank");
   if (tank.size() != 1) throw core::InputError(file, "geometry.tank", "exactly one box expected");
   g.tank = to_box(tank.front(), dim, file, "geometry.tank");
@@ -204,6 +322,7 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
                        " layers are thinner than the kernel support; wall particles near the "
                        "fluid have truncated kernels");
   read_polylines(prm, g, dp);
+  read_particle_file(prm, g);
   for (const auto& t : prm.tuples("geometry.fluid")) {
     Box b = to_box(t, dim, file, "geometry.fluid");
     for (int d = 0; d < dim; ++d)
@@ -211,9 +330,10 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
         throw core::InputError(file, "geometry.fluid", "fluid block lies outside the tank");
     g.fluid.push_back(b);
   }
-  if (g.fluid.empty() && g.fluid_polygons.empty())
+  if (g.fluid.empty() && g.fluid_polygons.empty() && g.file.path.empty())
     throw core::InputError(file, "geometry.fluid",
-                           "the scene has no fluid block or polygon (empty domain)");
+                           "the scene has no fluid block, polygon or particle file (empty "
+                           "domain)");
   g.hydrostatic = prm.text("geometry.initial_pressure") == "hydrostatic";
   const double margin = prm.real("geometry.open_margin");
   for (int d = 0; d < dim; ++d) {
@@ -246,6 +366,23 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
   // Fluid: lattice points inside a block or polygon and clear of the wall lines; a point inside
   // several blocks is made once. The hydrostatic depth is taken below the top of the block, or
   // of the polygon's highest vertex.
+  const auto& file = g.file;
+  for (std::size_t i = 0; i < file.size(); ++i) {
+    const double* xi = file.x.data() + dim * i;
+    const std::size_t p = ps.add(xi, Kind::fluid, file.material[i],
+                                 file.mass.empty() ? mass : file.mass[i], rho0);
+    if (!file.velocity.empty())
+      for (int d = 0; d < dim; ++d) ps.data(Field::velocity)[dim * p + d] = file.velocity[dim * i + d];
+    if (with_pressure && !file.pressure.empty()) ps.data(Field::pressure)[p] = file.pressure[i];
+  }
+  if (file.size() > 0) {
+    double top = -1e300, bottom = 1e300;
+    for (std::size_t i = 0; i < file.size(); ++i) {
+      top = std::max(top, file.x[dim * i + dim - 1]);
+      bottom = std::min(bottom, file.x[dim * i + dim - 1]);
+    }
+    deepest = std::max(deepest, top - bottom + dp);
+  }
   auto add_fluid = [&](const double* x, double top, double height) {
     const std::size_t p = ps.add(x, Kind::fluid, 0, mass, rho0);
     deepest = std::max(deepest, height);
@@ -301,6 +438,7 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
         ps.add(x, Kind::wall, 0, mass, rho0);
       }
   for (const auto& w : g.line_walls) ps.add(w.x.data(), Kind::wall, 0, mass, rho0);
+  if (file.size() > 0) check_overlap(g, ps, dp, g.source_file);
   return deepest;
 }
 

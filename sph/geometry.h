@@ -5,6 +5,7 @@
 /// from the coupling stage instead.)
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ struct TankGeometry {
   };
   std::vector<LineWall> line_walls;
   double line_clearance = 0;  ///< fluid lattice points closer to a wall line are not filled [m]
+  /// Particles read from geometry.particle_file (the coupling stage writes one), in file order.
+  struct FileParticles {
+    std::string path;                   ///< empty: none
+    std::vector<double> x;              ///< positions, dim per particle [m]
+    std::vector<std::int32_t> material; ///< material index per particle (0 without the dataset)
+    std::vector<double> velocity;       ///< dim per particle, or empty [m/s]
+    std::vector<double> pressure;       ///< one per particle, or empty [Pa]
+    std::vector<double> mass;           ///< one per particle, or empty (rho0 dp^dim) [kg]
+    std::size_t size() const { return material.size(); }
+  };
+  FileParticles file;
+  std::string source_file;  ///< the scene file, for error messages
   int wall_layers = 3;           ///< dummy particle layers behind each wall
   Box domain;                    ///< particles leaving it are removed [m]
   bool hydrostatic = true;       ///< initial pressure rho g depth below each block's top
@@ -47,11 +60,13 @@ void declare_geometry_parameters(core::ParameterSchema& schema);
 /// InputError naming the key.
 TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, double support);
 
-/// Fills particles: fluid on the lattice x = tank.lower + (i + 1/2) dp inside the blocks and
+/// Fills particles: the particles of the particle file first (in file order, so their ids are
+/// their file indices), then fluid on the lattice x = tank.lower + (i + 1/2) dp inside the blocks and
 /// polygons and clear of the wall lines (on their fluid side, at least dp/2 away), walls behind
 /// the walled faces and along the wall lines; mass = rho0 dp^dim; pressure (if allocated)
 /// hydrostatic for rest density rho0 [kg/m3] and gravity magnitude g [m/s2], below the top of
-/// each block or the highest vertex of each polygon. Returns the deepest fluid column [m].
+/// each block or the highest vertex of each polygon. Throws InputError when two moving particles
+/// lie closer than dp/2 (overlapping sources). Returns the deepest fluid column [m].
 double fill_particles(const TankGeometry& geometry, double dp, double rho0, double g,
                       ParticleSet& particles);
 

@@ -74,6 +74,8 @@ class Module {
   virtual double speed_limit() const = 0;
   /// Bytes of the module's own per-particle work arrays (beyond the particle fields).
   virtual std::size_t bytes() const { return 0; }
+  /// Materials in the module's table: a particle's material index must lie below this.
+  virtual int n_materials() const { return 1; }
 };
 
 /// Declares the keys of every registered module.

@@ -117,7 +117,8 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "coefficient of lateral earth pressure at rest K0; 0 takes nu / (1 - nu)");
   s.add_text(section, "initial_stress_file", "",
              "HDF5 file with a dataset 'stress' of 6 values (xx, yy, zz, xy, yz, xz [Pa]) per "
-             "soil particle in particle id order (initial_stress = file)");
+             "soil particle in particle id order (initial_stress = file); empty takes the "
+             "stress of geometry.particle_file");
   s.add_real(section, "local_damping", 0, 0, 1, "-",
              "local damping coefficient xi_l (a -= xi_l |a + b| sign v); 0 during runout");
   s.add_real(section, "viscous_damping", 0, 0, 1e6, "1/s",
@@ -153,10 +154,13 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
                     : init == "file" ? InitialStress::file
                                      : InitialStress::k0;
   initial_stress_file_ = prm.text("sph.soil.initial_stress_file");
+  // Without a file of its own the stress comes with the particles of geometry.particle_file.
+  if (initial_stress_file_.empty()) initial_stress_file_ = prm.text("geometry.particle_file");
   if (initial_stress_ == InitialStress::file) {
     if (initial_stress_file_.empty())
       throw core::InputError(file, "sph.soil.initial_stress_file",
-                             "initial_stress = file needs a file name");
+                             "initial_stress = file needs a file name (here or in "
+                             "geometry.particle_file)");
     // Opened here, before any output is written, so that a bad file leaves nothing behind.
     const core::Hdf5Reader in(initial_stress_file_);
     if (!in.has("stress"))

@@ -117,6 +117,19 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
     fill_wall_fields(geometry_, particles_);
   speed_limit_ = 1e300;
   for (const auto& m : modules_) speed_limit_ = std::min(speed_limit_, m->speed_limit());
+  // Every moving particle's material must be in its module's table (particle files carry one).
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const int material = particles_.material()[i];
+    if (particles_.kind()[i] != Kind::fluid || material < modules_.front()->n_materials()) continue;
+    std::ostringstream m;
+    m << "particle " << particles_.id()[i] << " has material " << material << ", but the "
+      << modules_.front()->name() << " module has " << modules_.front()->n_materials()
+      << " material" << (modules_.front()->n_materials() == 1 ? "" : "s") << " (index 0"
+      << (modules_.front()->n_materials() > 1 ? " to " + std::to_string(modules_.front()->n_materials() - 1) : "")
+      << ")";
+    throw core::InputError(geometry_.file.path.empty() ? file : geometry_.file.path,
+                           "material", m.str());
+  }
 
   std::size_t n_fluid = 0;
   for (std::size_t i = 0; i < particles_.size(); ++i) n_fluid += particles_.kind()[i] == Kind::fluid;
