@@ -322,9 +322,10 @@ std::vector<std::vector<double>> Parameters::tuples(const std::string& path) con
   return out;
 }
 
-std::string Parameters::to_json() const {
+std::string Parameters::to_json(const std::function<bool(const std::string&)>& keep) const {
   nlohmann::ordered_json root = nlohmann::ordered_json::object();
   for (const auto& [path, value] : values_) {
+    if (keep && !keep(path)) continue;
     auto parts = split_trimmed(path, '.');
     nlohmann::ordered_json* node = &root;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) node = &(*node)[parts[i]];

@@ -8,6 +8,7 @@
 /// both are validated alike. Errors name the file, the line or key and what was expected.
 
 #include <limits>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -84,7 +85,8 @@ class Parameters {
   const std::string& source_file() const { return source_file_; }
   const std::map<std::string, std::string>& values() const { return values_; }
   /// The resolved values as a nested JSON object (sections as objects).
-  std::string to_json() const;
+  /// The values as JSON nested by section; with keep, only the keys (dotted paths) it accepts.
+  std::string to_json(const std::function<bool(const std::string&)>& keep = {}) const;
 
  private:
   std::string source_file_;

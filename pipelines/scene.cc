@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "core/log.h"
 #include "core/progress.h"
 #include "fem_init/fem_stage.h"
+#include "sph/module.h"
 #include "sph/sph_stage.h"
 
 
@@ -53,7 +55,9 @@ std::vector<std::string> Scene::stages() const { return prm_.list("scene.stages"
 
 std::string Scene::describe() const {
   std::ostringstream out;
-  out << "scene " << name() << " (" << prm_.source_file() << ")\n";
+  out << "scene " << name() << " (" << prm_.source_file() << ")\n  sections:";
+  for (const auto& s : used_sections()) out << ' ' << s;
+  out << '\n';
   if (fem_) out << fem_->describe();
   if (sph_) {
     out << "stage sph\n  modules:";
@@ -70,6 +74,31 @@ std::string Scene::describe() const {
     out << '\n';
   }
   return out.str();
+}
+
+bool Scene::uses(const std::string& path) const {
+  auto under = [&](const std::string& section) {
+    return path.compare(0, section.size() + 1, section + ".") == 0;
+  };
+  if (under("scene")) return true;
+  if (under("fem")) return fem_ != nullptr;
+  if (!sph_) return false;
+  if (!under("sph")) return under("geometry") || under("output") || under("probes");
+  const auto registered = core::split_trimmed(sph::module_names(), '|');
+  for (const auto& m : registered)
+    if (under("sph." + m)) {
+      const auto used = prm_.list("sph.modules");
+      return std::find(used.begin(), used.end(), m) != used.end();
+    }
+  return true;
+}
+
+std::vector<std::string> Scene::used_sections() const {
+  std::vector<std::string> out;
+  for (const auto& e : scene_schema().entries())
+    if (uses(e.path()) && std::find(out.begin(), out.end(), e.section) == out.end())
+      out.push_back(e.section);
+  return out;
 }
 
 namespace {
@@ -105,7 +134,9 @@ int Scene::run(const RunOptions& options) {
   manifest["git_revision"] = git_revision();
   manifest["threads"] = omp_get_max_threads();
   manifest["restart_from"] = options.restart_file;
-  manifest["parameters"] = nlohmann::json::parse(prm_.to_json());
+  // Only the sections the scene uses: a water scene lists no FEM or soil keys.
+  manifest["parameters"] =
+      nlohmann::json::parse(prm_.to_json([this](const std::string& p) { return uses(p); }));
   int status = core::exit_ok;
   const auto t0 = std::chrono::steady_clock::now();
   if (fem_) {

@@ -39,6 +39,12 @@ class Scene {
   std::vector<std::string> stages() const;
   /// "stage: modules; fields" lines that `geohazard check` prints.
   std::string describe() const;
+  /// Whether the key at a dotted path belongs to a section the scene uses: scene.*, the fem.*
+  /// keys with the fem stage, and with the sph stage sph.*, geometry.*, output.*, probes.* but
+  /// of the module sections (sph.water, sph.soil, ...) only those of its modules.
+  bool uses(const std::string& path) const;
+  /// The sections (dotted) of the keys the scene uses, in declaration order.
+  std::vector<std::string> used_sections() const;
   /// Runs every stage; returns the process exit status. Throws InputError before anything is
   /// written when the output directory cannot be used.
   int run(const RunOptions& options);
