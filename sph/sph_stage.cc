@@ -63,6 +63,10 @@ void SphStage::declare_parameters(core::ParameterSchema& s) {
   s.add_bool("output", "walls", false, "write wall particles into the visual files too");
   s.add_real("output", "summary_interval", 0.01, 0, 1e9, "s",
              "simulated time between rows of summary.csv; 0 writes every step");
+  s.add_integer("output", "deposit_thickness", 2, 1, 1000,
+                "summary.csv: the deposit front is the furthest x where the moving particles "
+                "stand at least this many particles thick (columns of width dp), beside the "
+                "front of the furthest particle");
   s.add_integer("output", "checkpoint_steps", 0, 0, 2000000000,
                 "steps between HDF5 checkpoints; 0: none by step count");
   s.add_real("output", "checkpoint_wall_seconds", 600, 0, 1e9, "s",
@@ -145,6 +149,7 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
   checkpoints_kept_ = prm.integer("output.checkpoints_kept");
   checkpoint_wall_seconds_ = prm.real("output.checkpoint_wall_seconds");
   visual_walls_ = prm.boolean("output.walls");
+  deposit_thickness_ = prm.integer("output.deposit_thickness");
   visual_ids_ = visual_kinds_ = false;
   for (const auto& f : prm.list("output.fields")) {
     if (f == "id") { visual_ids_ = true; continue; }
@@ -318,7 +323,10 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
   summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv",
                               {"time [s]", "step", "dt [s]",
                                env_.dim == 2 ? "kinetic energy [J/m]" : "kinetic energy [J]",
-                               "front position [m]", "max velocity [m/s]", "particles"});
+                               "front position [m]", "max velocity [m/s]", "particles",
+                               "deposit front [m]",
+                               env_.dim == 2 ? "mass beyond deposit front [kg/m]"
+                                             : "mass beyond deposit front [kg]"});
   probes_->open(output_dir_ + "/sph");
   if (restart) {
     summary_.resume(loop_.time);
@@ -372,6 +380,16 @@ void SphStage::write_summary_row() {
   // Fixed-order sums so that the figures do not depend on the thread count.
   double ke = 0, front = -1e300, vmax2 = 0;
   std::size_t count = 0;
+  // Moving particles per column of width dp along x, for the deposit front: a thin sheet of
+  // single particles running ahead of the body is not the runout.
+  const double x0 = geometry_.domain.lower[0], dp = env_.dp;
+  const std::size_t n_columns = static_cast<std::size_t>((geometry_.domain.upper[0] - x0) / dp) + 2;
+  column_count_.assign(n_columns, 0);
+  column_front_.assign(n_columns, -1e300);
+  auto column = [&](double xi) {
+    const double c = std::floor((xi - x0) / dp);
+    return static_cast<std::size_t>(std::clamp(c, 0.0, double(column_count_.size() - 1)));
+  };
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
     double v2 = 0;
@@ -379,10 +397,26 @@ void SphStage::write_summary_row() {
     ke += 0.5 * m[i] * v2;
     front = std::max(front, x[dim * i]);
     vmax2 = std::max(vmax2, v2);
+    const std::size_t c = column(x[dim * i]);
+    ++column_count_[c];
+    column_front_[c] = std::max(column_front_[c], x[dim * i]);
     ++count;
   }
+  // The deposit front: the furthest particle of the furthest column holding at least
+  // deposit_thickness particles (the same convention as the front position: a particle
+  // centre). In 3D a column spans the domain's whole width, so the count is a thickness only
+  // in 2D.
+  double deposit = std::nan("");
+  for (std::size_t c = column_count_.size(); c-- > 0;)
+    if (column_count_[c] >= static_cast<std::size_t>(deposit_thickness_)) {
+      deposit = column_front_[c];
+      break;
+    }
+  double beyond = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (kind[i] == Kind::fluid && !(x[dim * i] <= deposit)) beyond += m[i];
   summary_.add_row({loop_.time, static_cast<double>(loop_.step), loop_.dt, ke, front,
-                    std::sqrt(vmax2), static_cast<double>(count)});
+                    std::sqrt(vmax2), static_cast<double>(count), deposit, beyond});
 }
 
 void SphStage::write_checkpoint_file() {

@@ -119,6 +119,9 @@ class SphStage {
   double checkpoint_wall_seconds_;
   std::vector<Field> visual_fields_;
   bool visual_ids_ = true, visual_kinds_ = false, visual_walls_ = false;
+  long deposit_thickness_ = 2;             ///< particles, for the deposit front of summary.csv
+  std::vector<std::size_t> column_count_;  ///< moving particles per column of width dp
+  std::vector<double> column_front_;       ///< largest x of each column's particles [m]
   core::TimeSeries summary_;
   std::vector<std::string> checkpoints_written_;
   double output_seconds_ = 0;

@@ -24,7 +24,7 @@ HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level);
 struct GroundLevel {
   LevelResult result;      ///< error: max |p - rho g d| / (rho g d) below the top 2 layers
   double bottom_error = 0; ///< max |p - rho g d| / (rho g H), H the deepest column
-  double surface = 0;      ///< settled free surface: highest fluid particle + dp/2 [m]
+  double surface = 0;      ///< settled free surface: median column top + dp/2 [m]
   double max_speed = 0;    ///< at the end [m/s]
 };
 

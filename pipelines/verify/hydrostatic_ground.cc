@@ -3,6 +3,8 @@
 // particle below the top two layers must equal rho_0 g depth under the settled free surface.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <vector>
 #include <sstream>
 
 #include "core/log.h"
@@ -32,13 +34,22 @@ GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std
   const double* x = ps.data(sph::Field::position);
   const double* p = ps.data(sph::Field::pressure);
   GroundLevel out;
-  double top = -1e300, bottom = 1e300;
+  // The settled free surface: the median over the columns of width dp of the highest particle
+  // plus dp/2 (the convention of the front position), so that one particle thrown up by the
+  // surface noise does not move the reference of every depth.
+  std::map<long, double> column_top;
+  double bottom = 1e300;
   for (std::size_t i = 0; i < ps.n_active(); ++i)
     if (ps.kind()[i] == sph::Kind::fluid) {
-      top = std::max(top, x[2 * i + 1]);
+      const long c = static_cast<long>(std::floor(x[2 * i] / dp));
+      const auto it = column_top.find(c);
+      if (it == column_top.end() || x[2 * i + 1] > it->second) column_top[c] = x[2 * i + 1];
       bottom = std::min(bottom, x[2 * i + 1]);
     }
-  out.surface = top + 0.5 * dp;
+  std::vector<double> tops;
+  for (const auto& [c, z] : column_top) tops.push_back(z);
+  std::nth_element(tops.begin(), tops.begin() + tops.size() / 2, tops.end());
+  out.surface = tops[tops.size() / 2] + 0.5 * dp;
   const double H = out.surface - (bottom - 0.5 * dp);
   double worst = 0, worst_bottom = 0;
   for (std::size_t i = 0; i < ps.n_active(); ++i) {

@@ -186,3 +186,42 @@ TEST(ParticleFile, BrokenFilesAreInputErrorsNamingTheFileAndTheDataset) {
       [&] { pipelines::Scene scene(scene_file, {"geometry.particle_file=" + file}); });
   EXPECT_TRUE(has(m, {"geometry.particle_file", "overlap", "closer than dp/2"})) << m;
 }
+
+TEST(Summary, ReportsTheDepositFrontBesideTheFurthestParticle) {
+  // A body 10 columns wide and 5 particles thick at dp = 0.02 m, with a sheet one particle thick
+  // running 6 columns ahead of it: the front is the sheet's tip, the deposit front (at least two
+  // particles thick) the body's last column, and the sheet's mass lies beyond it.
+  const double dp = 0.02;
+  std::vector<double> x;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 10; ++i) x.insert(x.end(), {(i + 0.5) * dp, (j + 0.5) * dp});
+  for (int i = 10; i < 16; ++i) x.insert(x.end(), {(i + 0.5) * dp, 0.5 * dp});
+  const std::string dir = fresh_dir("deposit");
+  const std::string file = dir + "/sheet.h5";
+  {
+    core::Hdf5Writer w(file);
+    w.write("position", x);
+    w.close();
+  }
+  const std::string dam_break = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/dam-break.prm";
+  auto first_row = [&](const std::string& thickness) {
+    pipelines::Scene scene(dam_break, {"sph.dp=0.02", "geometry.fluid=", "sph.max_steps=1",
+                                       "geometry.particle_file=" + file,
+                                       "output.deposit_thickness=" + thickness});
+    sph::SphStage& stage = *scene.sph_stage();
+    stage.set_progress(false);
+    stage.run(fresh_dir("deposit-run-" + thickness));
+    return stage.summary().rows().front();
+  };
+  const auto row = first_row("2");
+  const double mass = 1000 * dp * dp;
+  EXPECT_DOUBLE_EQ(row[4], 15.5 * dp);      // front position: the sheet's tip
+  EXPECT_DOUBLE_EQ(row[7], 9.5 * dp);       // deposit front: the body's last column
+  EXPECT_DOUBLE_EQ(row[8], 6 * mass);       // the sheet beyond it
+  const auto thin = first_row("1");
+  EXPECT_DOUBLE_EQ(thin[7], thin[4]);       // one particle thick: the deposit is the front
+  EXPECT_DOUBLE_EQ(thin[8], 0.0);
+  const auto thick = first_row("6");
+  EXPECT_TRUE(std::isnan(thick[7]));        // nowhere six particles thick
+  EXPECT_NEAR(thick[8], 56 * mass, 1e-12 * 56 * mass);  // so all the mass lies beyond
+}
