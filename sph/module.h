@@ -29,6 +29,9 @@ struct Environment {
   double h = 0.01;   ///< smoothing length [m]
   std::array<double, 3> gravity{{0, -9.81, 0}};  ///< body force per unit mass b [m/s2]
   double reference_depth = 1;  ///< largest fluid depth of the initial state [m] (sound speed)
+  /// geometry.particle_file: the HDF5 file the moving particles come from, empty if none
+  /// (the soil reads its initial stress there when it has no stress file of its own).
+  std::string particle_file;
 };
 
 /// Calls f with the scene's kernel as a concrete type (WendlandC2<2>, CubicSpline<3>, ...): the one

@@ -155,7 +155,7 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
                                      : InitialStress::k0;
   initial_stress_file_ = prm.text("sph.soil.initial_stress_file");
   // Without a file of its own the stress comes with the particles of geometry.particle_file.
-  if (initial_stress_file_.empty()) initial_stress_file_ = prm.text("geometry.particle_file");
+  if (initial_stress_file_.empty()) initial_stress_file_ = env.particle_file;
   if (initial_stress_ == InitialStress::file) {
     if (initial_stress_file_.empty())
       throw core::InputError(file, "sph.soil.initial_stress_file",

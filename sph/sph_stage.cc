@@ -85,6 +85,7 @@ Environment read_environment(const core::Parameters& prm) {
   env.kernel = kernel_type(prm.text("sph.kernel"));
   env.gravity = {0, 0, 0};
   env.gravity[env.dim - 1] = -prm.real("sph.gravity");
+  if (prm.has("geometry.particle_file")) env.particle_file = prm.text("geometry.particle_file");
   return env;
 }
 

@@ -104,11 +104,7 @@ BuiLevel run_bui_level(const VerifyOptions& options, int level,
   out.largest_slope = largest_surface_slope(out.profile);
   out.admissible = out.largest_slope <= out.friction_angle;
   out.end_time = run.result.time;
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
+  out.result = level_result(run, level, dp);
   out.result.error = std::abs(out.toe - reference_toe) / reference_toe;
   out.result.passed = out.result.error <= target;
   out.dt = run.result.initial_dt;

@@ -54,6 +54,16 @@ FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_f
   return out;
 }
 
+LevelResult level_result(const CaseRun& run, int level, double dp) {
+  LevelResult r;
+  r.level = level;
+  r.dp = dp;
+  r.particles = run.result.n_fluid + run.result.n_wall;
+  r.steps = run.result.steps;
+  r.wall_seconds = run.result.wall_seconds;
+  return r;
+}
+
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::vector<double>>& rows) {
   std::ostringstream s;

@@ -42,6 +42,10 @@ CaseRun run_case(const VerifyOptions& options, const std::string& scene_file,
 FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_file,
                         const std::vector<std::string>& overrides, const std::string& run_name);
 
+/// The level, dp, particle count (moving and wall), steps and loop wall time of one run; the
+/// case sets error and passed.
+LevelResult level_result(const CaseRun& run, int level, double dp);
+
 /// Writes rows as CSV with the header; values are written with 8 significant digits.
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::vector<double>>& rows);

@@ -86,11 +86,7 @@ DamBreakLevel run_dam_break_level(const VerifyOptions& options, const DamBreakSe
     }
     out.residual_error = worst_h;
   }
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
+  out.result = level_result(run, level, dp);
   out.result.error = worst;
   out.result.passed = worst <= target;
   out.mean_error = n ? sum / n : 0;

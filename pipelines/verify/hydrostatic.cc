@@ -16,6 +16,23 @@ constexpr double target = 0.01;
 constexpr double depth = 1.0;  ///< water depth H of hydrostatic.prm [m]
 }  // namespace
 
+PressureError hydrostatic_error(const sph::ParticleSet& ps, double rho0, double g, double surface,
+                                double H, double dp) {
+  const double* x = ps.data(sph::Field::position);
+  const double* p = ps.data(sph::Field::pressure);
+  const int up = ps.dim() - 1;
+  PressureError e;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double d = surface - x[ps.dim() * i + up];
+    if (d < 2.0 * dp) continue;
+    const double exact = rho0 * g * d;
+    e.local = std::max(e.local, std::abs(p[i] - exact) / exact);
+    e.of_bottom = std::max(e.of_bottom, std::abs(p[i] - exact) / (rho0 * g * H));
+  }
+  return e;
+}
+
 HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level) {
   const double dp = 0.05 / std::pow(2.0, level);
   std::ostringstream set_dp;
@@ -27,26 +44,12 @@ HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level) 
   const auto& ps = stage.particles();
   const double rho0 = run.scene->parameters().real("sph.water.density");
   const double g = run.scene->parameters().real("sph.gravity");
-  const double* x = ps.data(sph::Field::position);
-  const double* p = ps.data(sph::Field::pressure);
   HydrostaticLevel out;
-  double worst = 0, worst_bottom = 0;
-  for (std::size_t i = 0; i < ps.n_active(); ++i) {
-    if (ps.kind()[i] != sph::Kind::fluid) continue;
-    const double d = depth - x[2 * i + 1];
-    if (d < 2.0 * dp) continue;
-    const double exact = rho0 * g * d;
-    worst = std::max(worst, std::abs(p[i] - exact) / exact);
-    worst_bottom = std::max(worst_bottom, std::abs(p[i] - exact) / (rho0 * g * depth));
-  }
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
-  out.result.error = worst;
-  out.result.passed = worst <= target;
-  out.bottom_error = worst_bottom;
+  const PressureError e = hydrostatic_error(ps, rho0, g, depth, depth, dp);
+  out.result = level_result(run, level, dp);
+  out.result.error = e.local;
+  out.result.passed = e.local <= target;
+  out.bottom_error = e.of_bottom;
   out.kinetic_energy = run.summary.back()[3];
   out.max_speed = run.summary.back()[5];
   // Left wall: the fluid pushes it towards -x with the hydrostatic thrust rho g H^2 / 2 [N/m].

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "pipelines/verify/verification.h"
+#include "sph/particles.h"
 
 namespace geohazard::pipelines {
 
@@ -15,6 +16,14 @@ struct HydrostaticLevel {
   double max_speed = 0;         ///< at the end [m/s]
   double wall_force_error = 0;  ///< |F_x - rho g H^2 / 2| / (rho g H^2 / 2) on the left wall
 };
+
+/// The pressure error of water at rest: the largest |p - rho_0 g d| / (rho_0 g d) over the fluid
+/// particles at depth d = surface - z >= 2 dp, and the same normalised by rho_0 g H.
+struct PressureError {
+  double local = 0, of_bottom = 0;
+};
+PressureError hydrostatic_error(const sph::ParticleSet& particles, double rho0, double g,
+                                double surface, double H, double dp);
 
 /// Runs level k (dp = 0.05 m / 2^k).
 HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level);

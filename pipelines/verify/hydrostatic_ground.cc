@@ -32,7 +32,6 @@ GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std
   const auto& ps = run.scene->sph_stage()->particles();
   const double rho0 = prm.real("sph.water.density"), g = prm.real("sph.gravity");
   const double* x = ps.data(sph::Field::position);
-  const double* p = ps.data(sph::Field::pressure);
   GroundLevel out;
   // The settled free surface: the median over the columns of width dp of the highest particle
   // plus dp/2 (the convention of the front position), so that one particle thrown up by the
@@ -51,23 +50,11 @@ GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std
   std::nth_element(tops.begin(), tops.begin() + tops.size() / 2, tops.end());
   out.surface = tops[tops.size() / 2] + 0.5 * dp;
   const double H = out.surface - (bottom - 0.5 * dp);
-  double worst = 0, worst_bottom = 0;
-  for (std::size_t i = 0; i < ps.n_active(); ++i) {
-    if (ps.kind()[i] != sph::Kind::fluid) continue;
-    const double d = out.surface - x[2 * i + 1];
-    if (d < 2.0 * dp) continue;
-    const double exact = rho0 * g * d;
-    worst = std::max(worst, std::abs(p[i] - exact) / exact);
-    worst_bottom = std::max(worst_bottom, std::abs(p[i] - exact) / (rho0 * g * H));
-  }
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
-  out.result.error = worst;
-  out.result.passed = worst <= target;
-  out.bottom_error = worst_bottom;
+  const PressureError e = hydrostatic_error(ps, rho0, g, out.surface, H, dp);
+  out.result = level_result(run, level, dp);
+  out.result.error = e.local;
+  out.result.passed = e.local <= target;
+  out.bottom_error = e.of_bottom;
   out.max_speed = run.summary.back()[5];
   return out;
 }

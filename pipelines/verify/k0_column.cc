@@ -75,11 +75,7 @@ K0Level run_k0_level(const VerifyOptions& options, int level) {
   // From the K0 state the column is already in equilibrium: the top moves by the discrete
   // misfit only, reported against the settlement of gravity loading from zero stress.
   out.settlement_error = std::abs(settlement) / settlement_exact;
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
+  out.result = level_result(run, level, dp);
   out.result.error = std::max(out.vertical_error, out.horizontal_error);
   out.result.passed = out.result.error <= target;
   out.max_speed = run.summary.back()[5];

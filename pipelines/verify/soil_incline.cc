@@ -70,11 +70,7 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
   }
   out.acceleration = (n * stv - st * sv) / (n * stt - st * st);
   out.final_speed = speeds.empty() ? 0 : speeds.back();
-  out.result.level = level;
-  out.result.dp = dp;
-  out.result.particles = run.result.n_fluid + run.result.n_wall;
-  out.result.steps = run.result.steps;
-  out.result.wall_seconds = run.result.wall_seconds;
+  out.result = level_result(run, level, dp);
   if (out.expected > 0) {
     out.result.error = std::abs(out.acceleration - out.expected) / out.expected;
     out.result.passed = out.result.error <= target;
