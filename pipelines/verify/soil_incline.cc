@@ -39,7 +39,7 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
   std::vector<double> times, speeds;
   for (int k = 1; k <= 40; ++k) times.push_back(end * k / 40);
   const double down[2] = {-std::cos(slope), -std::sin(slope)};
-  auto observer = [&](double t, const sph::ParticleSet& ps) {
+  auto observer = [&](double, const sph::ParticleSet& ps) {
     const double* v = ps.data(sph::Field::velocity);
     const double* m = ps.data(sph::Field::mass);
     double mv = 0, mass = 0;
@@ -48,7 +48,6 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
       mv += m[i] * (v[2 * i] * down[0] + v[2 * i + 1] * down[1]);
       mass += m[i];
     }
-    (void)t;
     speeds.push_back(mv / mass);
   };
   const CaseRun run =
