@@ -451,15 +451,19 @@ void fill_wall_fields(const TankGeometry& g, ParticleSet& ps) {
     if (ps.kind()[i] != Kind::wall) continue;
     double M[6] = {1, 1, 1, 0, 0, 0};
     double xi[3] = {0, 0, 0};
-    bool behind_face = false;
+    // A tank wall particle lies behind walled faces only; a wall particle past an open face
+    // (or inside the tank) belongs to a wall line.
+    bool tank_wall = true;
     for (int d = 0; d < dim; ++d) {
       const double xd = x[dim * i + d], lo = g.tank.lower[d], hi = g.tank.upper[d];
       const int side = xd < lo ? 1 : xd > hi ? -1 : 0;  // behind the lower / upper face
-      behind_face |= side != 0;
+      if (side > 0 && !g.walled[2 * d]) tank_wall = false;
+      if (side < 0 && !g.walled[2 * d + 1]) tank_wall = false;
       M[d] = side != 0 ? -1.0 : 1.0;
       xi[d] = side > 0 ? 2 * lo - xd : side < 0 ? 2 * hi - xd : xd;
     }
-    if (!behind_face && !g.wall_lines.empty()) {
+    if (M[0] == 1 && M[1] == 1 && (dim == 2 || M[2] == 1)) tank_wall = false;  // inside the tank
+    if (!tank_wall && !g.wall_lines.empty()) {
       // A particle of a wall line: its image and mirror in the nearest line.
       WallImage best;
       best.distance = 1e300;

@@ -157,3 +157,34 @@ TEST(WallLines, LayeredWallsKeepTheFluidHalfASpacingClear) {
   // Behind 0.6 m of the horizontal crest: three layers of 0.6 / dp = 12 particles.
   EXPECT_EQ(crest, 36u);
 }
+
+TEST(WallLines, WallParticlesPastAnOpenFaceMirrorInTheirLine) {
+  // The bowl has no tank walls: its rim's wall particles reach past the open faces x = 0 and
+  // x = 2, and still take their image in the circle, not in the tank face.
+  const core::Parameters prm = core::read_scene(
+      pipelines::scene_schema(),
+      std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/hydrostatic-bowl.prm", {});
+  const double dp = prm.real("sph.dp"), h = prm.real("sph.h_over_dp") * dp;
+  TankGeometry g = read_geometry(prm, 2, dp, 2 * h);
+  ParticleSet ps(2);
+  ps.require(Field::pressure);
+  ps.require(Field::wall_mirror);
+  ps.require(Field::wall_image);
+  fill_particles(g, dp, 1000, 9.81, ps);
+  fill_wall_fields(g, ps);
+  const double* x = ps.data(Field::position);
+  const double* image = ps.data(Field::wall_image);
+  int outside = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    // Below the rim (z < 1); above it the closest point is the line's open end, and the image
+    // its point reflection there.
+    if (ps.kind()[i] != Kind::wall || x[2 * i + 1] >= 1) continue;
+    // Image and particle lie on one radius of the circle (centre (1, 1), radius 1), at the
+    // same distance from it on either side.
+    const double r = std::hypot(x[2 * i] - 1, x[2 * i + 1] - 1);
+    const double ri = std::hypot(image[2 * i] - 1, image[2 * i + 1] - 1);
+    EXPECT_NEAR(r - 1, 1 - ri, 2e-3) << x[2 * i] << ", " << x[2 * i + 1];
+    outside += x[2 * i] < 0 || x[2 * i] > 2;
+  }
+  EXPECT_GT(outside, 0);
+}
