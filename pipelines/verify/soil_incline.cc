@@ -85,9 +85,10 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
 }  // namespace
 
 int verify_soil_incline(const VerifyOptions& options) {
-  std::vector<std::vector<double>> rows;
   bool passed = true;
+  // One table per basal friction angle (sliding and holding), so that each plots as a series.
   for (const double delta : {20.0, 35.0}) {
+    std::vector<std::vector<double>> rows;
     bool finest = false;
     for (int k = 0; k < options.levels; ++k) {
       const InclineRun r = run_one(options, k, delta);
@@ -104,12 +105,14 @@ int verify_soil_incline(const VerifyOptions& options) {
       core::Log::info(m.str());
     }
     passed = passed && finest;
+    const bool slides = delta < 30;
+    write_table(options.output_dir + "/soil-incline-" + (slides ? "slide" : "hold") + ".csv",
+                {"delta [deg]", "level", "dp [m]", "particles", "steps", "wall [s]",
+                 "acceleration [m/s2]", "expected [m/s2]", "final speed [m/s]",
+                 slides ? "error (acceleration)" : "error (final speed / 20-degree block's)",
+                 "passed"},
+                rows);
   }
-  write_table(options.output_dir + "/soil-incline.csv",
-              {"delta [deg]", "level", "dp [m]", "particles", "steps", "wall [s]",
-               "acceleration [m/s2]", "expected [m/s2]", "final speed [m/s]",
-               "error (acceleration, or final speed / 20-degree speed when holding)", "passed"},
-              rows);
   return passed ? 0 : 1;
 }
 
