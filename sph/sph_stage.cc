@@ -123,15 +123,15 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
   speed_limit_ = 1e300;
   for (const auto& m : modules_) speed_limit_ = std::min(speed_limit_, m->speed_limit());
   // Every moving particle's material must be in its module's table (particle files carry one).
+  const Module& module = *modules_.front();
+  const int n_materials = module.n_materials();
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const int material = particles_.material()[i];
-    if (particles_.kind()[i] != Kind::fluid || material < modules_.front()->n_materials()) continue;
+    if (particles_.kind()[i] != Kind::fluid || material < n_materials) continue;
     std::ostringstream m;
     m << "particle " << particles_.id()[i] << " has material " << material << ", but the "
-      << modules_.front()->name() << " module has " << modules_.front()->n_materials()
-      << " material" << (modules_.front()->n_materials() == 1 ? "" : "s") << " (index 0"
-      << (modules_.front()->n_materials() > 1 ? " to " + std::to_string(modules_.front()->n_materials() - 1) : "")
-      << ")";
+      << module.name() << " module has " << n_materials << " material"
+      << (n_materials == 1 ? " (index 0)" : "s (indices 0 to " + std::to_string(n_materials - 1) + ")");
     throw core::InputError(geometry_.file.path.empty() ? file : geometry_.file.path,
                            "material", m.str());
   }
