@@ -383,6 +383,17 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
     }
     deepest = std::max(deepest, top - bottom + dp);
   }
+  // The vertical extent of each polygon, for its hydrostatic depth and the deepest column.
+  std::vector<double> polygon_top, polygon_bottom;
+  for (const auto& polygon : g.fluid_polygons) {
+    double top = -1e300, bottom = 1e300;
+    for (const auto& v : polygon.points) {
+      top = std::max(top, v[1]);
+      bottom = std::min(bottom, v[1]);
+    }
+    polygon_top.push_back(top);
+    polygon_bottom.push_back(bottom);
+  }
   auto add_fluid = [&](const double* x, double top, double height) {
     const std::size_t p = ps.add(x, Kind::fluid, 0, mass, rho0);
     deepest = std::max(deepest, height);
@@ -405,14 +416,8 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
           break;
         }
         for (std::size_t q = 0; q < g.fluid_polygons.size() && !added; ++q) {
-          const Polyline& polygon = g.fluid_polygons[q];
-          if (!inside(polygon, {x[0], x[1]})) continue;
-          double top = -1e300, bottom = 1e300;
-          for (const auto& v : polygon.points) {
-            top = std::max(top, v[1]);
-            bottom = std::min(bottom, v[1]);
-          }
-          add_fluid(x, top, top - bottom);
+          if (!inside(g.fluid_polygons[q], {x[0], x[1]})) continue;
+          add_fluid(x, polygon_top[q], polygon_top[q] - polygon_bottom[q]);
           added = true;
         }
       }
@@ -451,19 +456,16 @@ void fill_wall_fields(const TankGeometry& g, ParticleSet& ps) {
     if (ps.kind()[i] != Kind::wall) continue;
     double M[6] = {1, 1, 1, 0, 0, 0};
     double xi[3] = {0, 0, 0};
-    // A tank wall particle lies behind walled faces only; a wall particle past an open face
-    // (or inside the tank) belongs to a wall line.
-    bool tank_wall = true;
     for (int d = 0; d < dim; ++d) {
       const double xd = x[dim * i + d], lo = g.tank.lower[d], hi = g.tank.upper[d];
       const int side = xd < lo ? 1 : xd > hi ? -1 : 0;  // behind the lower / upper face
-      if (side > 0 && !g.walled[2 * d]) tank_wall = false;
-      if (side < 0 && !g.walled[2 * d + 1]) tank_wall = false;
       M[d] = side != 0 ? -1.0 : 1.0;
       xi[d] = side > 0 ? 2 * lo - xd : side < 0 ? 2 * hi - xd : xd;
     }
-    if (M[0] == 1 && M[1] == 1 && (dim == 2 || M[2] == 1)) tank_wall = false;  // inside the tank
-    if (!tank_wall && !g.wall_lines.empty()) {
+    // Tank wall particles stand behind walled faces, and a wall line keeps none there
+    // (read_polylines): every other wall particle, inside the tank or past an open face,
+    // belongs to a wall line.
+    if (!behind_walled_face(g, x + dim * i) && !g.wall_lines.empty()) {
       // A particle of a wall line: its image and mirror in the nearest line.
       WallImage best;
       best.distance = 1e300;

@@ -21,6 +21,12 @@ inline double mirror_ab(const double* mirror, std::size_t j, int a, int b) {
   return mirror[6 * j + voigt[a][b]];
 }
 
+/// Component (a, b) of the projector P_j = (I - M_j) / 2 onto the wall normals of wall
+/// particle j: n n^T behind a face, I behind a corner.
+inline double normal_projector_ab(const double* mirror, std::size_t j, int a, int b) {
+  return 0.5 * ((a == b ? 1.0 : 0.0) - mirror_ab(mirror, j, a, b));
+}
+
 /// v_i - v_j for a soil neighbour. A wall particle j lends the velocity v_w,j: on a no-slip
 /// wall zero (the wall at rest), on a free-slip or friction wall the soil velocity at its mirror
 /// image, mirrored (SoilModule::wall_image_velocities), so that the wall is a plane of symmetry
@@ -41,7 +47,7 @@ inline void relative_velocity(const double* v, const double* v_wall, const doubl
     } else {
       double pv = 0;
       for (int b = 0; b < D; ++b)
-        pv += 0.5 * ((d == b ? 1.0 : 0.0) - mirror_ab(mirror, j, d, b)) * v[D * i + b];
+        pv += normal_projector_ab(mirror, j, d, b) * v[D * i + b];
       dv[d] = pv;
     }
   }
@@ -550,12 +556,11 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         f[a2] = m_j * t;
       }
       for (int d = 0; d < D; ++d) a[d] += f[d];
-      // The normal reaction of the walls, for the friction law: P_j f with the projector
-      // P_j = (I - M_j) / 2 onto the wall normals of j.
+      // The normal reaction of the walls, for the friction law: P_j f.
       if (wall_j && friction)
         for (int d = 0; d < D; ++d)
           for (int b = 0; b < D; ++b)
-            aw[d] += 0.5 * ((d == b ? 1.0 : 0.0) - mirror_ab(mirror, j, d, b)) * f[b];
+            aw[d] += normal_projector_ab(mirror, j, d, b) * f[b];
     }
     if (friction) {
       // Coulomb friction against the slip: |a_t| <= tan(delta) |a_n| with a_n the normal wall
