@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -91,20 +92,24 @@ bool declares_section(const ParameterSchema& schema, const std::string& path) {
 /// into garbage; reading it here also lets every message name the dotted key.
 void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& prm,
                       const nlohmann::json& node, const std::string& section,
-                      const std::string& file) {
+                      const std::string& file, bool lenient) {
   for (const auto& [key, item] : node.items()) {
     const std::string path = section.empty() ? key : section + "." + key;
     const ParameterEntry* entry = schema.find(path);
     const nlohmann::json* value = &item;
     if (item.is_object() && entry != nullptr && item.contains("value")) value = &item["value"];
     if (value->is_object() && entry == nullptr) {
-      if (!declares_section(schema, path))
+      if (!declares_section(schema, path)) {
+        if (lenient) continue;
         throw InputError(file, "", "no section '" + path + "' is declared (see print-parameters)");
-      read_json_object(schema, prm, *value, path, file);
+      }
+      read_json_object(schema, prm, *value, path, file, lenient);
       continue;
     }
-    if (entry == nullptr)
+    if (entry == nullptr) {
+      if (lenient) continue;
       throw InputError(file, path, "no such key is declared (see print-parameters)");
+    }
     std::string text;
     if (value->is_string())
       text = value->get<std::string>();
@@ -124,7 +129,7 @@ void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& p
 }
 
 void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& prm,
-                     const std::string& file) {
+                     const std::string& file, bool lenient) {
   std::ifstream in(file);
   nlohmann::json root;
   try {
@@ -139,7 +144,7 @@ void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& pr
   if (!root.is_object())
     throw InputError(file, "", std::string("a JSON scene must be an object of sections, not a ") +
                                    "JSON " + root.type_name());
-  read_json_object(schema, prm, root, "", file);
+  read_json_object(schema, prm, root, "", file, lenient);
 }
 
 }  // namespace
@@ -286,6 +291,17 @@ void ParameterSchema::add_tuples(const std::string& section, const std::string& 
   add(std::move(e));
 }
 
+void ParameterSchema::add_named_sections(const std::string& list_path, const std::string& prefix,
+                                         const std::vector<std::string>& keys) {
+  const ParameterEntry* list = find(list_path);
+  if (list == nullptr || list->type != ParameterEntry::Type::text)
+    throw std::logic_error("named sections need a declared text key: " + list_path);
+  for (const auto& key : keys)
+    if (find(prefix + "." + key) == nullptr)
+      throw std::logic_error("named sections copy an undeclared key: " + prefix + "." + key);
+  named_.push_back({list_path, prefix, keys});
+}
+
 const ParameterEntry* ParameterSchema::find(const std::string& path) const {
   for (const auto& e : entries_)
     if (e.path() == path) return &e;
@@ -334,8 +350,11 @@ std::string Parameters::to_json(const std::function<bool(const std::string&)>& k
   return root.dump(2);
 }
 
-Parameters read_scene(const ParameterSchema& schema, const std::string& file,
-                      const std::vector<std::string>& overrides) {
+namespace {
+/// One reading of the scene against schema; lenient skips keys and sections it does not declare
+/// (the first pass of a schema with named sections, which only looks for their names).
+Parameters read_pass(const ParameterSchema& schema, const std::string& file,
+                     const std::vector<std::string>& overrides, bool lenient) {
   {
     std::ifstream probe(file);
     if (!probe) throw InputError(file, "", "cannot open the scene file (missing or unreadable)");
@@ -351,9 +370,9 @@ Parameters read_scene(const ParameterSchema& schema, const std::string& file,
 
   try {
     if (ends_with(file, ".json"))
-      read_json_scene(schema, prm, file);
+      read_json_scene(schema, prm, file, lenient);
     else
-      prm.parse_input(file, "", false, false);
+      prm.parse_input(file, "", lenient, false);
   } catch (const InputError&) {
     throw;
   } catch (const dealii::ExceptionBase& e) {
@@ -375,6 +394,7 @@ Parameters read_scene(const ParameterSchema& schema, const std::string& file,
     const std::string path = trim(o.substr(0, eq));
     const std::string value = trim(o.substr(eq + 1));
     const ParameterEntry* entry = schema.find(path);
+    if (entry == nullptr && lenient) continue;
     if (entry == nullptr)
       throw InputError("--set " + o + ": no key '" + path + "' is declared (see print-parameters)");
     try {
@@ -389,6 +409,51 @@ Parameters read_scene(const ParameterSchema& schema, const std::string& file,
   for (const auto& e : schema.entries())
     in_section(prm, e.section, [&] { values[e.path()] = prm.get(e.key); });
   return Parameters(file, std::move(values));
+}
+
+/// The schema with one section per name the first pass found, each key defaulting to the
+/// scene's value of the key it copies.
+ParameterSchema expand_named_sections(const ParameterSchema& schema, const Parameters& first) {
+  ParameterSchema full = schema;
+  for (const auto& family : schema.named_sections()) {
+    const auto names = first.list(family.list_path);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string& name = names[k];
+      bool word = !name.empty() && std::islower(static_cast<unsigned char>(name[0]));
+      for (char c : name)
+        word = word && (std::islower(static_cast<unsigned char>(c)) ||
+                        std::isdigit(static_cast<unsigned char>(c)) || c == '_');
+      if (!word)
+        throw InputError(first.source_file(), family.list_path,
+                         "name '" + name + "' must start with a lower-case letter and hold only "
+                         "lower-case letters, digits and '_' (it names the section " +
+                         family.prefix + "." + name + ")");
+      for (std::size_t q = 0; q < k; ++q)
+        if (names[q] == name)
+          throw InputError(first.source_file(), family.list_path,
+                           "name '" + name + "' is listed twice");
+      const std::string section = family.prefix + "." + name;
+      if (schema.find(section) != nullptr || declares_section(schema, section))
+        throw InputError(first.source_file(), family.list_path,
+                         "name '" + name + "' is already a key or section of " + family.prefix);
+      for (const auto& key : family.keys) {
+        ParameterEntry e = *schema.find(family.prefix + "." + key);
+        e.section = section;
+        e.default_value = first.text(family.prefix + "." + key);
+        e.doc += " (default: the value of " + family.prefix + "." + key + ")";
+        full.add_entry(std::move(e));
+      }
+    }
+  }
+  return full;
+}
+}  // namespace
+
+Parameters read_scene(const ParameterSchema& schema, const std::string& file,
+                      const std::vector<std::string>& overrides) {
+  if (schema.named_sections().empty()) return read_pass(schema, file, overrides, false);
+  const Parameters first = read_pass(schema, file, overrides, true);
+  return read_pass(expand_named_sections(schema, first), file, overrides, false);
 }
 
 std::string describe_parameters(const ParameterSchema& schema, const std::string& format) {
@@ -408,6 +473,11 @@ std::string describe_parameters(const ParameterSchema& schema, const std::string
         << "Scene files are deal.II parameter files (`.prm`: `subsection NAME` ... `set key = "
            "value` ... `end`) or the same structure in `.json`. Every key may also be set on the "
            "command line with `--set section.key=value`.\n";
+    auto cell = [](std::string text) {  // a '|' inside a table cell must be escaped
+      for (std::size_t k = text.find('|'); k != std::string::npos; k = text.find('|', k + 2))
+        text.replace(k, 1, "\\|");
+      return text;
+    };
     std::string current = "\x01";
     for (const auto& e : schema.entries()) {
       if (e.section != current) {
@@ -415,13 +485,18 @@ std::string describe_parameters(const ParameterSchema& schema, const std::string
         out << "\n## " << (current.empty() ? "(top level)" : "`" + current + "`") << "\n\n"
             << "| key | default | allowed | unit | meaning |\n|---|---|---|---|---|\n";
       }
-      auto cell = [](std::string text) {  // a '|' inside a table cell must be escaped
-        for (std::size_t k = text.find('|'); k != std::string::npos; k = text.find('|', k + 2))
-          text.replace(k, 1, "\\|");
-        return text;
-      };
       out << "| `" << e.key << "` | `" << e.default_value << "` | " << cell(e.allowed()) << " | "
           << (e.unit.empty() ? "" : e.unit) << " | " << cell(e.doc) << " |\n";
+    }
+    for (const auto& family : schema.named_sections()) {
+      out << "\n## `" << family.prefix << ".NAME`: one section per name in `" << family.list_path
+          << "`\n\nEach key defaults to the scene's value of the key of the same name in `"
+          << family.prefix << "`.\n\n| key | allowed | unit | meaning |\n|---|---|---|---|\n";
+      for (const auto& key : family.keys) {
+        const ParameterEntry& e = *schema.find(family.prefix + "." + key);
+        out << "| `" << e.key << "` | " << cell(e.allowed()) << " | " << e.unit << " | "
+            << cell(e.doc) << " |\n";
+      }
     }
   } else {
     std::vector<std::string> open;

@@ -56,12 +56,27 @@ class ParameterSchema {
                   const std::string& default_value, int tuple_size, const std::string& unit,
                   const std::string& doc);
 
+  /// A family of sections whose names the scene chooses (materials, later bodies): for every
+  /// name in the comma list of the text key list_path, a section `prefix.NAME` holding a copy of
+  /// the keys of `prefix` named in keys, each defaulting to the value the scene gives that key
+  /// in `prefix` (so a block states only what differs). The keys must be declared first.
+  void add_named_sections(const std::string& list_path, const std::string& prefix,
+                          const std::vector<std::string>& keys);
+  struct NamedSections {
+    std::string list_path, prefix;
+    std::vector<std::string> keys;
+  };
+  const std::vector<NamedSections>& named_sections() const { return named_; }
+  /// Adds a fully formed entry (the named sections of a scene); throws on a duplicate path.
+  void add_entry(ParameterEntry entry) { add(std::move(entry)); }
+
   const std::vector<ParameterEntry>& entries() const { return entries_; }
   const ParameterEntry* find(const std::string& path) const;
 
  private:
   void add(ParameterEntry entry);
   std::vector<ParameterEntry> entries_;
+  std::vector<NamedSections> named_;
 };
 
 /// Resolved values of one scene, addressed by dotted path ("sph.water.density").
@@ -94,6 +109,9 @@ class Parameters {
 };
 
 /// Reads a .prm or .json scene and applies "--set section.key=value" overrides; throws InputError.
+/// With named sections (ParameterSchema::add_named_sections) the file is read twice: a first,
+/// lenient pass finds the names, the second declares their sections and reads strictly, so an
+/// unknown key or section is an error with its line either way.
 Parameters read_scene(const ParameterSchema& schema, const std::string& file,
                       const std::vector<std::string>& overrides);
 

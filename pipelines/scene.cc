@@ -95,9 +95,16 @@ bool Scene::uses(const std::string& path) const {
 
 std::vector<std::string> Scene::used_sections() const {
   std::vector<std::string> out;
-  for (const auto& e : scene_schema().entries())
+  // In declaration order, then the sections of named materials, which only the values hold.
+  const core::ParameterSchema schema = scene_schema();
+  for (const auto& e : schema.entries())
     if (uses(e.path()) && std::find(out.begin(), out.end(), e.section) == out.end())
       out.push_back(e.section);
+  for (const auto& [path, value] : prm_.values()) {
+    const std::string section = path.substr(0, path.rfind('.'));
+    if (uses(path) && std::find(out.begin(), out.end(), section) == out.end())
+      out.push_back(section);
+  }
   return out;
 }
 

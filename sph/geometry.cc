@@ -271,6 +271,12 @@ void declare_geometry_parameters(core::ParameterSchema& s) {
                "2D fluid regions beside the blocks: ';'-separated closed polygons "
                "x0,z0,x1,z1,...,x0,z0, filled on the lattice of the blocks; a lattice point on an "
                "edge shared by two polygons belongs to one of them");
+  s.add_text(section, "fluid_materials", "",
+             "material of each fluid block by name (sph.soil.materials), comma list in the order "
+             "of geometry.fluid; empty: every block is of the first material");
+  s.add_text(section, "polygon_materials", "",
+             "material of each fluid polygon by name, comma list in the order of "
+             "geometry.fluid_polygons; empty: the first material");
   s.add_text(section, "particle_file", "",
              "HDF5 file of moving particles beside the blocks and polygons (the coupling stage "
              "writes one): dataset position (dim values per particle [m]), and optionally "
@@ -330,6 +336,20 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
         throw core::InputError(file, "geometry.fluid", "fluid block lies outside the tank");
     g.fluid.push_back(b);
   }
+  g.fluid_material_names = prm.list("geometry.fluid_materials");
+  g.polygon_material_names = prm.list("geometry.polygon_materials");
+  auto check_count = [&](const std::vector<std::string>& names, std::size_t sources,
+                         const char* key, const char* what) {
+    if (!names.empty() && names.size() != sources) {
+      std::ostringstream m;
+      m << names.size() << " material names for " << sources << " " << what
+        << "; give one per source, in order";
+      throw core::InputError(file, key, m.str());
+    }
+  };
+  check_count(g.fluid_material_names, g.fluid.size(), "geometry.fluid_materials", "fluid blocks");
+  check_count(g.polygon_material_names, g.fluid_polygons.size(), "geometry.polygon_materials",
+              "fluid polygons");
   if (g.fluid.empty() && g.fluid_polygons.empty() && g.file.path.empty())
     throw core::InputError(file, "geometry.fluid",
                            "the scene has no fluid block, polygon or particle file (empty "
@@ -353,10 +373,36 @@ TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, doub
   return g;
 }
 
-double fill_particles(const TankGeometry& g, double dp, double rho0, double gravity,
-                      ParticleSet& ps) {
+void assign_source_materials(TankGeometry& g, const std::vector<std::string>& names) {
+  auto assign = [&](const std::vector<std::string>& given, std::size_t sources, const char* key) {
+    std::vector<std::int32_t> out(sources, 0);
+    for (std::size_t k = 0; k < given.size(); ++k) {
+      const auto it = std::find(names.begin(), names.end(), given[k]);
+      if (it == names.end()) {
+        std::string known;
+        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        throw core::InputError(g.source_file, key,
+                               "unknown material '" + given[k] + "' (the module's materials: " +
+                                   known + ")");
+      }
+      out[k] = static_cast<std::int32_t>(it - names.begin());
+    }
+    return out;
+  };
+  g.fluid_material = assign(g.fluid_material_names, g.fluid.size(), "geometry.fluid_materials");
+  g.polygon_material =
+      assign(g.polygon_material_names, g.fluid_polygons.size(), "geometry.polygon_materials");
+}
+
+double fill_particles(const TankGeometry& g, double dp, const std::vector<double>& densities,
+                      double gravity, ParticleSet& ps) {
   const int dim = g.dim;
-  const double mass = rho0 * std::pow(dp, dim);
+  const double volume = std::pow(dp, dim);
+  const double rho0 = densities.at(0);
+  const double mass = rho0 * volume;
+  auto material_of = [](const std::vector<std::int32_t>& m, std::size_t k) {
+    return k < m.size() ? m[k] : 0;
+  };
   std::array<long, 3> n{{1, 1, 1}};
   for (int d = 0; d < dim; ++d) n[d] = std::lround((g.tank.upper[d] - g.tank.lower[d]) / dp);
   const long L = g.wall_layers;
@@ -369,8 +415,10 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
   const auto& file = g.file;
   for (std::size_t i = 0; i < file.size(); ++i) {
     const double* xi = file.x.data() + dim * i;
-    const std::size_t p = ps.add(xi, Kind::fluid, file.material[i],
-                                 file.mass.empty() ? mass : file.mass[i], rho0);
+    const std::int32_t k = file.material[i];
+    const double rho = static_cast<std::size_t>(k) < densities.size() ? densities[k] : rho0;
+    const std::size_t p =
+        ps.add(xi, Kind::fluid, k, file.mass.empty() ? rho * volume : file.mass[i], rho);
     if (!file.velocity.empty())
       for (int d = 0; d < dim; ++d) ps.data(Field::velocity)[dim * p + d] = file.velocity[dim * i + d];
     if (with_pressure && !file.pressure.empty()) ps.data(Field::pressure)[p] = file.pressure[i];
@@ -394,10 +442,11 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
     polygon_top.push_back(top);
     polygon_bottom.push_back(bottom);
   }
-  auto add_fluid = [&](const double* x, double top, double height) {
-    const std::size_t p = ps.add(x, Kind::fluid, 0, mass, rho0);
+  auto add_fluid = [&](const double* x, double top, double height, std::int32_t material) {
+    const double rho = densities.at(material);
+    const std::size_t p = ps.add(x, Kind::fluid, material, rho * volume, rho);
     deepest = std::max(deepest, height);
-    if (with_pressure && g.hydrostatic) ps.data(Field::pressure)[p] = rho0 * gravity * (top - x[dim - 1]);
+    if (with_pressure && g.hydrostatic) ps.data(Field::pressure)[p] = rho * gravity * (top - x[dim - 1]);
   };
   for (long k = 0; k < (dim == 3 ? n[2] : 1); ++k)
     for (long j = 0; j < n[1]; ++j)
@@ -407,17 +456,20 @@ double fill_particles(const TankGeometry& g, double dp, double rho0, double grav
         for (int d = 0; d < dim; ++d) x[d] = g.tank.lower[d] + (idx[d] + 0.5) * dp;
         if (!g.wall_lines.empty() && !clear_of_wall_lines(g, x)) continue;
         bool added = false;
-        for (const auto& b : g.fluid) {
+        for (std::size_t q = 0; q < g.fluid.size(); ++q) {
+          const Box& b = g.fluid[q];
           bool inside = true;
           for (int d = 0; d < dim; ++d) inside = inside && x[d] > b.lower[d] && x[d] < b.upper[d];
           if (!inside) continue;
-          add_fluid(x, b.upper[dim - 1], b.upper[dim - 1] - b.lower[dim - 1]);
+          add_fluid(x, b.upper[dim - 1], b.upper[dim - 1] - b.lower[dim - 1],
+                    material_of(g.fluid_material, q));
           added = true;
           break;
         }
         for (std::size_t q = 0; q < g.fluid_polygons.size() && !added; ++q) {
           if (!inside(g.fluid_polygons[q], {x[0], x[1]})) continue;
-          add_fluid(x, polygon_top[q], polygon_top[q] - polygon_bottom[q]);
+          add_fluid(x, polygon_top[q], polygon_top[q] - polygon_bottom[q],
+                    material_of(g.polygon_material, q));
           added = true;
         }
       }

@@ -29,6 +29,11 @@ struct TankGeometry {
   std::array<bool, 6> walled{};  ///< faces: -x, +x, -y, +y, -z, +z (the last axis is vertical)
   std::vector<Box> fluid;        ///< fluid blocks [m]
   std::vector<Polyline> fluid_polygons;  ///< closed fluid polygons (2D) [m]
+  /// Material of each block and polygon by name (geometry.fluid_materials,
+  /// geometry.polygon_materials); empty: the module's first material.
+  std::vector<std::string> fluid_material_names, polygon_material_names;
+  /// The same as material indices of the module's table (assign_source_materials).
+  std::vector<std::int32_t> fluid_material, polygon_material;
   std::vector<Polyline> wall_lines;      ///< walls of any shape (2D) [m]
   /// The wall particles of the wall lines (those behind a walled tank face left out).
   struct LineWall {
@@ -60,15 +65,21 @@ void declare_geometry_parameters(core::ParameterSchema& schema);
 /// InputError naming the key.
 TankGeometry read_geometry(const core::Parameters& prm, int dim, double dp, double support);
 
+/// Turns the material names of the blocks and polygons into indices of the module's table
+/// (names in index order); throws InputError naming the key and the unknown name.
+void assign_source_materials(TankGeometry& geometry, const std::vector<std::string>& names);
+
 /// Fills particles: the particles of the particle file first (in file order, so their ids are
 /// their file indices), then fluid on the lattice x = tank.lower + (i + 1/2) dp inside the blocks and
 /// polygons and clear of the wall lines (on their fluid side, at least dp/2 away), walls behind
-/// the walled faces and along the wall lines; mass = rho0 dp^dim; pressure (if allocated)
-/// hydrostatic for rest density rho0 [kg/m3] and gravity magnitude g [m/s2], below the top of
-/// each block or the highest vertex of each polygon. Throws InputError when two moving particles
-/// lie closer than dp/2 (overlapping sources). Returns the deepest fluid column [m].
-double fill_particles(const TankGeometry& geometry, double dp, double rho0, double g,
-                      ParticleSet& particles);
+/// the walled faces and along the wall lines (material 0). Each particle takes its source's
+/// material and the rest density densities[material] [kg/m3], with mass rho dp^dim (a file may
+/// give its own); pressure (if allocated) hydrostatic for that density and gravity magnitude g
+/// [m/s2], below the top of each block or the highest vertex of each polygon. Throws InputError
+/// when two moving particles lie closer than dp/2 (overlapping sources). Returns the deepest
+/// fluid column [m].
+double fill_particles(const TankGeometry& geometry, double dp, const std::vector<double>& densities,
+                      double g, ParticleSet& particles);
 
 /// Writes the wall fields the particles carry, for every wall particle:
 /// - behind tank faces: Field::wall_mirror diag(r) with r_d = -1 on each axis whose face the

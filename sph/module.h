@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sph/cell_grid.h"
@@ -85,6 +86,10 @@ class Module {
 void declare_module_parameters(core::ParameterSchema& schema);
 /// Names of the registered modules, "|"-separated, for the scene's selection pattern.
 std::string module_names();
+/// The material table of a module by its scene name: names and rest densities [kg/m3] in
+/// material-index order, read before the module is built (the particles are filled with them).
+std::vector<std::pair<std::string, double>> module_materials(const std::string& name,
+                                                             const core::Parameters& prm);
 /// Creates a module by its scene name; throws std::invalid_argument for an unknown name.
 std::unique_ptr<Module> create_module(const std::string& name, const core::Parameters& prm,
                                       const Environment& env);

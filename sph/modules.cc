@@ -1,4 +1,4 @@
-// The string-keyed registry of SPH physics modules: adding a module is one line in each list.
+// The string-keyed registry of SPH physics modules: adding a module is one line in each of the three lists.
 #include <stdexcept>
 
 #include "core/parameters.h"
@@ -14,6 +14,13 @@ void declare_module_parameters(core::ParameterSchema& schema) {
 }
 
 std::string module_names() { return "water|soil"; }
+
+std::vector<std::pair<std::string, double>> module_materials(const std::string& name,
+                                                             const core::Parameters& prm) {
+  if (name == "water") return {{"water", prm.real("sph.water.density")}};
+  if (name == "soil") return SoilModule::material_densities(prm);
+  throw std::invalid_argument("unknown SPH module '" + name + "'");
+}
 
 std::unique_ptr<Module> create_module(const std::string& name, const core::Parameters& prm,
                                       const Environment& env) {

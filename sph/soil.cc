@@ -17,19 +17,26 @@ namespace {
 const char* const section = "sph.soil";
 constexpr double degree = M_PI / 180.0;
 
-materials::Strength read_strength(const core::Parameters& prm) {
+/// Keys of a soil material: each named material's section holds a copy of these.
+const std::vector<std::string> material_keys = {
+    "density",        "youngs_modulus",          "poisson_ratio",    "model",
+    "cohesion",       "friction_angle",          "dilation_angle",   "softening",
+    "residual_cohesion", "residual_friction_angle", "softening_strain", "tension_cutoff",
+    "dp_match",       "k0",                      "wall_friction_angle"};
+
+materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
   materials::Strength s;
-  s.c0 = prm.real("sph.soil.cohesion");
-  s.phi0 = prm.real("sph.soil.friction_angle") * degree;
-  s.psi = prm.real("sph.soil.dilation_angle") * degree;
-  s.cr = prm.real("sph.soil.residual_cohesion");
-  s.phir = prm.real("sph.soil.residual_friction_angle") * degree;
-  s.tension_cutoff = prm.real("sph.soil.tension_cutoff");
-  const std::string law = prm.text("sph.soil.softening");
+  s.c0 = prm.real(sec + ".cohesion");
+  s.phi0 = prm.real(sec + ".friction_angle") * degree;
+  s.psi = prm.real(sec + ".dilation_angle") * degree;
+  s.cr = prm.real(sec + ".residual_cohesion");
+  s.phir = prm.real(sec + ".residual_friction_angle") * degree;
+  s.tension_cutoff = prm.real(sec + ".tension_cutoff");
+  const std::string law = prm.text(sec + ".softening");
   s.softening = law == "linear"        ? materials::SofteningLaw::linear
                 : law == "exponential" ? materials::SofteningLaw::exponential
                                        : materials::SofteningLaw::none;
-  s.eps_r = prm.real("sph.soil.softening_strain");
+  s.eps_r = prm.real(sec + ".softening_strain");
   if (s.softening == materials::SofteningLaw::none) {
     s.cr = s.c0;
     s.phir = s.phi0;
@@ -37,11 +44,50 @@ materials::Strength read_strength(const core::Parameters& prm) {
   return s;
 }
 
-materials::DruckerPragerMatch read_match(const core::Parameters& prm) {
-  const std::string m = prm.text("sph.soil.dp_match");
+materials::DruckerPragerMatch read_match(const core::Parameters& prm, const std::string& sec) {
+  const std::string m = prm.text(sec + ".dp_match");
   return m == "outer"   ? materials::DruckerPragerMatch::outer
          : m == "inner" ? materials::DruckerPragerMatch::inner
                         : materials::DruckerPragerMatch::plane_strain;
+}
+
+/// Sections of the materials in index order: sph.soil.NAME for each listed name, or sph.soil.
+std::vector<std::pair<std::string, std::string>> material_sections(const core::Parameters& prm) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& name : prm.list("sph.soil.materials"))
+    out.emplace_back(name, std::string(section) + "." + name);
+  if (out.empty()) out.emplace_back("soil", section);
+  return out;
+}
+
+SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
+                           const std::string& sec) {
+  const std::string& file = prm.source_file();
+  const materials::Strength st = read_strength(prm, sec);
+  const double rho0 = prm.real(sec + ".density");
+  SoilMaterial m{name,
+                 sec,
+                 rho0,
+                 SoilLaw(prm.text(sec + ".model") == "elastic" ? SoilLaw::Model::elastic
+                                                               : SoilLaw::Model::drucker_prager,
+                         materials::Elasticity{prm.real(sec + ".youngs_modulus"),
+                                               prm.real(sec + ".poisson_ratio")},
+                         st, read_match(prm, sec)),
+                 prm.real(sec + ".k0"),
+                 std::tan(prm.real(sec + ".wall_friction_angle") * degree),
+                 0};
+  if (m.law.model() == SoilLaw::Model::drucker_prager) {
+    if (st.psi > st.phi0 + 1e-12)
+      throw core::InputError(file, sec + ".dilation_angle",
+                             "must not exceed the friction angle phi'_0");
+    if (st.softening != materials::SofteningLaw::none && (st.cr > st.c0 || st.phir > st.phi0))
+      throw core::InputError(file, sec + ".residual_friction_angle",
+                             "residual strength (c'_r, phi'_r) must not exceed the peak (c'_0, "
+                             "phi'_0)");
+  }
+  m.c_p = m.law.elasticity().p_wave_speed(rho0);
+  if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
+  return m;
 }
 
 [[maybe_unused]] const char* match_name(materials::DruckerPragerMatch m) {
@@ -123,32 +169,31 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "local damping coefficient xi_l (a -= xi_l |a + b| sign v); 0 during runout");
   s.add_real(section, "viscous_damping", 0, 0, 1e6, "1/s",
              "viscous damping coefficient C_d (a -= C_d v); 0 during runout");
+  s.add_text(section, "materials", "",
+             "names of the soil materials of the body (comma list: waste, cover, ...); each has "
+             "a section sph.soil.NAME with the law keys (density to wall_friction_angle), which "
+             "default to the values given in sph.soil; a particle's material index is the "
+             "position of its name in this list (0 first); empty: one material, the keys of "
+             "sph.soil");
+  s.add_named_sections("sph.soil.materials", section, material_keys);
+}
+
+std::vector<std::pair<std::string, double>> SoilModule::material_densities(
+    const core::Parameters& prm) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [name, sec] : material_sections(prm))
+    out.emplace_back(name, prm.real(sec + ".density"));
+  return out;
 }
 
 SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
-    : env_(env),
-      source_file_(prm.source_file()),
-      rho0_(prm.real("sph.soil.density")),
-      law_(prm.text("sph.soil.model") == "elastic" ? SoilLaw::Model::elastic
-                                                   : SoilLaw::Model::drucker_prager,
-           materials::Elasticity{prm.real("sph.soil.youngs_modulus"),
-                                 prm.real("sph.soil.poisson_ratio")},
-           read_strength(prm), read_match(prm)) {
+    : env_(env), source_file_(prm.source_file()) {
   const std::string& file = source_file_;
-  const materials::Strength st = read_strength(prm);
-  if (law_.model() == SoilLaw::Model::drucker_prager) {
-    if (st.psi > st.phi0 + 1e-12)
-      throw core::InputError(file, "sph.soil.dilation_angle",
-                             "must not exceed the friction angle phi'_0");
-    if (st.softening != materials::SofteningLaw::none && (st.cr > st.c0 || st.phir > st.phi0))
-      throw core::InputError(file, "sph.soil.residual_friction_angle",
-                             "residual strength (c'_r, phi'_r) must not exceed the peak (c'_0, "
-                             "phi'_0)");
+  c_p_ = 0;
+  for (const auto& [name, sec] : material_sections(prm)) {
+    materials_.push_back(read_material(prm, name, sec));
+    c_p_ = std::max(c_p_, materials_.back().c_p);
   }
-  const auto& el = law_.elasticity();
-  c_p_ = el.p_wave_speed(rho0_);
-  k0_ = prm.real("sph.soil.k0");
-  if (k0_ == 0) k0_ = el.k0();
   const std::string init = prm.text("sph.soil.initial_stress");
   initial_stress_ = init == "zero"   ? InitialStress::zero
                     : init == "file" ? InitialStress::file
@@ -178,7 +223,6 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
   wall_ = wall == "free_slip"  ? Wall::free_slip
           : wall == "friction" ? Wall::friction
                                : Wall::no_slip;
-  tan_delta_ = std::tan(prm.real("sph.soil.wall_friction_angle") * degree);
   xi_l_ = prm.real("sph.soil.local_damping");
   c_d_ = prm.real("sph.soil.viscous_damping");
 }
@@ -198,55 +242,100 @@ std::vector<Field> SoilModule::fields() const {
 }
 
 void SoilModule::initialize(ParticleSet& ps) {
-  // The geometry writes rho_0 g depth below the top of each block into the pressure field.
   const std::size_t n = ps.size();
-  const int up = ps.dim() - 1;
   double* s = ps.data(Field::stress);
-  const double* p = ps.data(Field::pressure);
-  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
   double* rho = ps.data(Field::density);
   for (std::size_t i = 0; i < n; ++i) {
-    rho[i] = rho0_;
+    rho[i] = materials_[material[i]].rho0;
     for (int c = 0; c < 6; ++c) s[6 * i + c] = 0;
-    if (kind[i] != Kind::fluid || initial_stress_ != InitialStress::k0) continue;
-    const double sv = -p[i];  // tension positive
-    for (int c = 0; c < 3; ++c) s[6 * i + c] = k0_ * sv;
-    s[6 * i + up] = sv;
-
   }
+  if (initial_stress_ == InitialStress::k0) set_k0_stress(ps);
   if (initial_stress_ == InitialStress::file) read_initial_stress(ps);
   warn_inadmissible_initial_stress(ps);
   for (std::size_t i = 0; i < n; ++i)
     ps.data(Field::pressure)[i] = -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
 }
 
+void SoilModule::set_k0_stress(ParticleSet& ps) const {
+  const int dim = ps.dim(), up = dim - 1;
+  const double dp = env_.dp, g = -env_.gravity[up];
+  const double* x = ps.data(Field::position);
+  const double* m = ps.data(Field::mass);
+  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  double* s = ps.data(Field::stress);
+  // Columns of width dp from the leftmost particle, so that lattice particles bin exactly.
+  double lo[2] = {1e300, 1e300};
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (kind[i] == Kind::fluid)
+      for (int d = 0; d < up; ++d) lo[d] = std::min(lo[d], x[dim * i + d]);
+  struct Entry {
+    long column[2];
+    double z;
+    std::size_t i;
+  };
+  std::vector<Entry> order;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    Entry e{{0, 0}, x[dim * i + up], i};
+    for (int d = 0; d < up; ++d) e.column[d] = std::lround((x[dim * i + d] - lo[d]) / dp);
+    order.push_back(e);
+  }
+  // Each column from the top down; ties in height by index, so the order is fixed.
+  std::sort(order.begin(), order.end(), [](const Entry& a, const Entry& b) {
+    if (a.column[0] != b.column[0]) return a.column[0] < b.column[0];
+    if (a.column[1] != b.column[1]) return a.column[1] < b.column[1];
+    if (a.z != b.z) return a.z > b.z;
+    return a.i < b.i;
+  });
+  const double area = std::pow(dp, dim - 1);  // of a column [m^(dim-1)] (2D: per metre)
+  double above = 0;                           // mass above in the column [kg]
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || order[k].column[0] != order[k - 1].column[0] ||
+        order[k].column[1] != order[k - 1].column[1])
+      above = 0;
+    const std::size_t i = order[k].i;
+    const double sv = -g * (above + 0.5 * m[i]) / area;  // tension positive
+    above += m[i];
+    const double k0 = materials_[material[i]].k0;
+    for (int c = 0; c < 3; ++c) s[6 * i + c] = k0 * sv;
+    s[6 * i + up] = sv;
+  }
+}
+
 void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) const {
 #ifndef GEOHAZARD_SOIL_NO_DP
-  if (law_.model() != SoilLaw::Model::drucker_prager || initial_stress_ == InitialStress::zero)
-    return;
+  if (initial_stress_ == InitialStress::zero) return;
   // A K0 below the active ratio (or a file state beyond the cone) is not an equilibrium the soil
   // can hold: every such particle is returned to the cone in the first step, a sudden loss of
   // stress that the scene did not ask for.
-  const auto& dp = law_.drucker_prager();
   const double* s = ps.data(Field::stress);
-  std::size_t outside = 0, soil = 0;
+  std::vector<std::size_t> outside(materials_.size(), 0), count(materials_.size(), 0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind()[i] != Kind::fluid) continue;
-    ++soil;
+    const int k = ps.material()[i];
+    ++count[k];
+    if (materials_[k].law.model() != SoilLaw::Model::drucker_prager) continue;
+    const auto& dp = materials_[k].law.drucker_prager();
     const double* si = s + 6 * i;
     materials::Tensor2 t;
     t << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
     const double scale = std::abs(materials::trace(t)) + std::sqrt(materials::j2(t)) + dp.k_c(0);
-    if (dp.yield_function(t, 0.0) > 1e-9 * scale) ++outside;
+    if (dp.yield_function(t, 0.0) > 1e-9 * scale) ++outside[k];
   }
-  if (outside == 0) return;
-  std::ostringstream m;
-  m << (initial_stress_ == InitialStress::k0 ? "sph.soil.k0 = " + std::to_string(k0_)
-                                             : "sph.soil.initial_stress_file")
-    << ": the initial stress of " << outside << " of " << soil
-    << " soil particles lies outside the Drucker-Prager yield surface; they yield in the first "
-       "step (for c = 0 a K0 below the active ratio (1 - sin phi) / (1 + sin phi) does this)";
-  core::Log::warning(m.str());
+  for (std::size_t k = 0; k < materials_.size(); ++k) {
+    if (outside[k] == 0) continue;
+    std::ostringstream m;
+    m << (initial_stress_ == InitialStress::k0
+              ? materials_[k].section + ".k0 = " + std::to_string(materials_[k].k0)
+              : std::string("sph.soil.initial_stress_file"))
+      << ": the initial stress of " << outside[k] << " of " << count[k] << " particles of "
+      << "material '" << materials_[k].name
+      << "' lies outside the Drucker-Prager yield surface; they yield in the first step (for "
+         "c = 0 a K0 below the active ratio (1 - sin phi) / (1 + sin phi) does this)";
+    core::Log::warning(m.str());
+  }
 #else
   (void)ps;
 #endif
@@ -290,6 +379,8 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   double* eps_p = ps.data(Field::plastic_strain);
   double* eps_pv = ps.data(Field::volumetric_plastic_strain);
   const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  const SoilMaterial* table = materials_.data();
   long plastic = 0;
 #pragma omp parallel for schedule(static) reduction(+ : plastic)
   for (std::size_t i = 0; i < n; ++i) {
@@ -305,7 +396,8 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     state.stress << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
     state.eps_p = eps_p[i];
     state.eps_pv = eps_pv[i];
-    if (law_.advance(state, d_eps, d_spin) != materials::Regime::elastic) ++plastic;
+    if (table[material[i]].law.advance(state, d_eps, d_spin) != materials::Regime::elastic)
+      ++plastic;
     double* so = s + 6 * i;
     const auto& t = state.stress;
     so[0] = t(0, 0), so[1] = t(1, 1), so[2] = t(2, 2);
@@ -320,7 +412,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
 
 std::size_t SoilModule::bytes() const {
   return has_artificial_stress_.capacity() + has_image_.capacity() +
-         (pair_record_.capacity() + volume_.capacity()) * sizeof(double);
+         (pair_record_.capacity() + volume_.capacity() + sound_speed_.capacity()) * sizeof(double);
 }
 
 double SoilModule::stable_time_step(const ParticleSet& ps) const {
@@ -342,15 +434,16 @@ double SoilModule::stable_time_step(const ParticleSet& ps) const {
   return dt;
 }
 
-nlohmann::json SoilModule::report() const {
-  const auto& el = law_.elasticity();
+namespace {
+nlohmann::json material_report(const SoilMaterial& m) {
+  const auto& el = m.law.elasticity();
   nlohmann::json law = {
-      {"model", law_.model() == SoilLaw::Model::elastic ? "elastic" : "drucker_prager"},
+      {"model", m.law.model() == SoilLaw::Model::elastic ? "elastic" : "drucker_prager"},
       {"youngs_modulus [Pa]", el.E},
       {"poisson_ratio", el.nu}};
 #ifndef GEOHAZARD_SOIL_NO_DP
-  if (law_.model() == SoilLaw::Model::drucker_prager) {
-    const auto& dp = law_.drucker_prager();
+  if (m.law.model() == SoilLaw::Model::drucker_prager) {
+    const auto& dp = m.law.drucker_prager();
     const auto& st = dp.strength();
     law["dp_match"] = match_name(dp.match());
     law["cohesion c'_0 [Pa]"] = st.c0;
@@ -367,27 +460,41 @@ nlohmann::json SoilModule::report() const {
     law["k_c [Pa]"] = dp.k_c(0);
   }
 #endif
-  return {{"density [kg/m3]", rho0_},
+  return {{"name", m.name},
+          {"density [kg/m3]", m.rho0},
           {"law", law},
-          {"p-wave speed c_p [m/s]", c_p_},
-          {"initial_stress", initial_stress_ == InitialStress::k0     ? "k0"
-                             : initial_stress_ == InitialStress::zero ? "zero"
-                                                                      : "file"},
-          {"initial_stress_file", initial_stress_file_},
-          {"k0", k0_},
-          {"alpha_pi", alpha_pi_},
-          {"beta_pi", beta_pi_},
-          {"artificial_stress", artificial_stress_},
-          {"artificial_stress_epsilon", as_epsilon_},
-          {"artificial_stress_eta", as_eta_},
-          {"kernel_correction", kernel_correction_},
-          {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
-                             : wall_ == Wall::no_slip ? "no_slip"
-                                                      : "friction"},
-          {"wall_friction_angle [deg]", std::atan(tan_delta_) / degree},
-          {"local_damping xi_l", xi_l_},
-          {"viscous_damping C_d [1/s]", c_d_},
-          {"most plastic updates in one step", plastic_updates_}};
+          {"p-wave speed c_p [m/s]", m.c_p},
+          {"k0", m.k0},
+          {"wall_friction_angle [deg]", std::atan(m.tan_delta) / degree}};
+}
+}  // namespace
+
+nlohmann::json SoilModule::report() const {
+  nlohmann::json out = material_report(materials_.front());
+  out.erase("name");
+  if (materials_.size() > 1) {
+    out = nlohmann::json::object();
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& m : materials_) list.push_back(material_report(m));
+    out["materials"] = list;
+  }
+  out.update({{"initial_stress", initial_stress_ == InitialStress::k0     ? "k0"
+                                 : initial_stress_ == InitialStress::zero ? "zero"
+                                                                          : "file"},
+              {"initial_stress_file", initial_stress_file_},
+              {"alpha_pi", alpha_pi_},
+              {"beta_pi", beta_pi_},
+              {"artificial_stress", artificial_stress_},
+              {"artificial_stress_epsilon", as_epsilon_},
+              {"artificial_stress_eta", as_eta_},
+              {"kernel_correction", kernel_correction_},
+              {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
+                                 : wall_ == Wall::no_slip ? "no_slip"
+                                                          : "friction"},
+              {"local_damping xi_l", xi_l_},
+              {"viscous_damping C_d [1/s]", c_d_},
+              {"most plastic updates in one step", plastic_updates_}});
+  return out;
 }
 
 }  // namespace geohazard::sph

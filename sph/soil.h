@@ -21,6 +21,7 @@
 /// Soil particles are the moving (Kind::fluid) particles of the scene.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sph/module.h"
@@ -28,10 +29,25 @@
 
 namespace geohazard::sph {
 
+/// One soil material of a body: its law and the properties read beside it.
+struct SoilMaterial {
+  std::string name;     ///< as listed in sph.soil.materials ("soil" for the single material)
+  std::string section;  ///< scene section of its keys (sph.soil or sph.soil.NAME)
+  double rho0;          ///< initial density rho_0 [kg/m3]
+  SoilLaw law;
+  double k0;         ///< K0 of the initial stress [-]
+  double tan_delta;  ///< tan of the basal friction angle delta against the walls [-]
+  double c_p;        ///< P-wave speed sqrt((K + 4G/3) / rho_0) [m/s]
+};
+
 class SoilModule : public Module {
  public:
   enum class Wall { free_slip, no_slip, friction };
   enum class InitialStress { k0, zero, file };
+
+  /// Names and densities [kg/m3] of the materials of sph.soil, in material-index order (the
+  /// particle sources are filled with them before the module is built).
+  static std::vector<std::pair<std::string, double>> material_densities(const core::Parameters& prm);
 
   static void declare_parameters(core::ParameterSchema& schema);
   /// Reads and checks sph.soil.*; throws InputError naming the key.
@@ -49,12 +65,14 @@ class SoilModule : public Module {
   double speed_limit() const override { return c_p_; }
   std::size_t bytes() const override;
 
-  double density() const { return rho0_; }
-  /// P-wave speed c_p = sqrt((K + 4G/3) / rho_0) [m/s].
+  int n_materials() const override { return static_cast<int>(materials_.size()); }
+  const std::vector<SoilMaterial>& materials() const { return materials_; }
+  /// Properties of material 0 (the single material of a scene without sph.soil.materials).
+  double density() const { return materials_.front().rho0; }
+  /// Largest P-wave speed c_p = sqrt((K + 4G/3) / rho_0) of the materials [m/s].
   double wave_speed() const { return c_p_; }
-  /// K0 of the initial stress [-].
-  double k0() const { return k0_; }
-  const SoilLaw& law() const { return law_; }
+  double k0() const { return materials_.front().k0; }
+  const SoilLaw& law() const { return materials_.front().law; }
   /// Largest number of plastic (non-elastic) updates in one step since the start.
   long plastic_updates() const { return plastic_updates_; }
 
@@ -75,15 +93,17 @@ class SoilModule : public Module {
   void momentum_with(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
   void compute_artificial_stress(ParticleSet& particles);
   void read_initial_stress(ParticleSet& particles) const;
+  /// Sets the K0 stress from the weight of the soil above each particle in its column of width
+  /// dp: sigma_v = -g (sum_j above m_j + m_i / 2) / dp^(dim-1), sigma_h = K0 sigma_v with the
+  /// K0 of the particle's material (stacked layers of different densities, sloping surfaces).
+  void set_k0_stress(ParticleSet& particles) const;
   /// Logs a warning naming the key when the initial stress lies outside the yield surface.
   void warn_inadmissible_initial_stress(const ParticleSet& particles) const;
 
   Environment env_;
   std::string source_file_;
-  double rho0_;  ///< initial density rho_0 [kg/m3]
-  double c_p_;   ///< P-wave speed [m/s]
-  SoilLaw law_;
-  double k0_;  ///< K0 of the initial stress [-]
+  std::vector<SoilMaterial> materials_;  ///< indexed by a particle's material
+  double c_p_;   ///< largest P-wave speed of the materials (time step) [m/s]
   InitialStress initial_stress_;
   std::string initial_stress_file_;
   double alpha_pi_, beta_pi_;  ///< artificial viscosity [-]
@@ -93,7 +113,6 @@ class SoilModule : public Module {
   double w_dp_;        ///< W(dp) [1/m^dim]
   bool kernel_correction_;
   Wall wall_;
-  double tan_delta_;             ///< tan of the basal friction angle delta [-]
   double xi_l_;                  ///< local damping coefficient xi_l [-]
   double c_d_;                   ///< viscous damping coefficient C_d [1/s]
   double dt_ = 0;                ///< time step of the current step (friction limiter) [s]
@@ -112,6 +131,9 @@ class SoilModule : public Module {
   std::vector<double> pair_record_;
   /// Per particle V = m / rho, read by the 2D AVX2 velocity gradient sum [m3].
   std::vector<double> volume_;
+  /// Per particle c_p of its material, for the artificial viscosity of a pair between two
+  /// materials (mean of the two); empty with one material [m/s].
+  std::vector<double> sound_speed_;
 };
 
 }  // namespace geohazard::sph

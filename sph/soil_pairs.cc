@@ -412,17 +412,30 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const std::int32_t* kind = ps.kind();
   const double h = env_.h;
   const double eta2 = 0.01 * h * h;
-  const double alpha_c = alpha_pi_ * c_p_, beta = beta_pi_;
+  // One material: alpha_pi c_p for every pair. Several: alpha_pi (c_i + c_j) / 2, with c_i for
+  // a wall neighbour, and the stress term (sigma_i + sigma_j) / (rho_i rho_j) (Colagrossi &
+  // Landrini 2003), which, unlike sigma_i / rho_i^2 + sigma_j / rho_j^2, exerts no force of a
+  // uniform stress across a jump in density (the interface of two materials, and the walls,
+  // which keep the density of material 0). The vectorised sums serve one material only.
+  const bool multi = materials_.size() > 1;
+  if (multi) {
+    sound_speed_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sound_speed_[i] = materials_[ps.material()[i]].c_p;
+  }
+  const double* c_mat = multi ? sound_speed_.data() : nullptr;
+  const double alpha_pi = alpha_pi_, alpha_c = alpha_pi_ * c_p_, beta = beta_pi_;
   const double inv_w_dp = 1.0 / w_dp_, as_eta = as_eta_;
   const bool slip = wall_ != Wall::no_slip, friction = wall_ == Wall::friction;
-  const double tan_delta = tan_delta_, dt = dt_, xi_l = xi_l_, c_d = c_d_;
+  const double dt = dt_, xi_l = xi_l_, c_d = c_d_;
+  const std::int32_t* material = ps.material();
+  const SoilMaterial* table = materials_.data();
   const double* gravity = env_.gravity.data();
   double mu_max = 0;
 #if defined(__AVX2__)
   // The 2D sums below read, per neighbour, sigma_j / rho_j^2 (xx, yy, xy) and rho_j as one
   // record of four doubles: one load per neighbour instead of four, and the division by
   // rho_j^2 once per particle instead of once per pair (the same products as the scalar loop).
-  const bool records = std::is_same_v<K, WendlandC2<2>> && !L && !slip;
+  const bool records = std::is_same_v<K, WendlandC2<2>> && !L && !slip && !multi;
   if (records) {
     pair_record_.resize(4 * n);
     double* rec = pair_record_.data();
@@ -535,9 +548,11 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       relative_velocity<D>(v, v_wall, mirror, image, i, j, wall_j, slip, dv);
       for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
       const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
-      const double pi_ij = (-alpha_c * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
+      const double alpha_cij =
+          multi ? alpha_pi * (c_mat[i] + (wall_j ? 0.0 : 0.5 * (c_mat[j] - c_mat[i]))) : alpha_c;
+      const double pi_ij = (-alpha_cij * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
       mu_i = std::max(mu_i, -mu);
-      const double inv_rho_j2 = 1.0 / (rho_j * rho_j);
+      const double inv_rho_j2 = 1.0 / (rho_j * rho_j), inv_rho_ij = 1.0 / (rho_i * rho_j);
       const bool with_r = R && (has_r[i] || has_r[j]);
       double f_eta = 0;
       if (with_r) {
@@ -546,7 +561,9 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       }
       double T[6];
       for (int c = 0; c < 6; ++c) {
-        T[c] = Si[c] + s[6 * j + c] * inv_rho_j2 - (c < 3 ? pi_ij : 0.0);
+        T[c] = (multi ? (s[6 * i + c] + s[6 * j + c]) * inv_rho_ij
+                      : Si[c] + s[6 * j + c] * inv_rho_j2) -
+               (c < 3 ? pi_ij : 0.0);
         if (with_r) T[c] += f_eta * (Ri[c] + R[6 * j + c]);
       }
       double f[D];
@@ -576,7 +593,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
           vt2 += vt[d] * vt[d];
         }
         const double vt_norm = std::sqrt(vt2);
-        double limit = tan_delta * an;
+        double limit = table[material[i]].tan_delta * an;
         if (dt > 0) limit = std::min(limit, vt_norm / dt);
         for (int d = 0; d < D; ++d) aw[d] = vt_norm > 0 ? -limit * vt[d] / vt_norm : 0.0;
       } else {

@@ -111,10 +111,18 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
   const bool soil = std::find(names.begin(), names.end(), "soil") != names.end();
   if (soil && names.size() > 1)
     throw core::InputError(file, "sph.modules", "the soil module runs alone (no water with it yet)");
-  const double rho0 = prm.real(soil ? "sph.soil.density" : "sph.water.density");
+  const auto table = module_materials(names.front(), prm);
+  std::vector<std::string> material_names;
+  std::vector<double> densities;
+  for (const auto& [name, rho] : table) {
+    material_names.push_back(name);
+    densities.push_back(rho);
+  }
+  assign_source_materials(geometry_, material_names);
   particles_ = ParticleSet(env_.dim);
   particles_.require(Field::pressure);
-  env_.reference_depth = fill_particles(geometry_, env_.dp, rho0, -env_.gravity[env_.dim - 1], particles_);
+  env_.reference_depth =
+      fill_particles(geometry_, env_.dp, densities, -env_.gravity[env_.dim - 1], particles_);
   for (const auto& n : names) modules_.push_back(create_module(n, prm, env_));
   for (const auto& m : modules_)
     for (Field f : m->fields()) particles_.require(f);

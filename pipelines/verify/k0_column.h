@@ -31,4 +31,21 @@ struct K0Level {
 /// Runs level k (dp = 0.05 m / 2^k) of pipelines/scenes/k0-column.prm.
 K0Level run_k0_level(const VerifyOptions& options, int level);
 
+/// Two-layer K0 column (pipelines/scenes/k0-layers.prm): the same column as a cover over a
+/// fill of another density and Poisson ratio, one soil body with two materials. Closed form:
+/// sigma_v = -g (rho_1 min(d, H_1) + rho_2 max(d - H_1, 0)), sigma_h = K0 sigma_v with the K0
+/// of each layer. Errors relative to the local closed form, below the top three layers.
+struct K0LayersLevel {
+  LevelResult result;  ///< error: the largest in-layer error below
+  /// Per layer (0 cover, 1 fill), more than two spacings from the interface: max relative error.
+  double vertical_error[2] = {0, 0}, horizontal_error[2] = {0, 0};
+  /// Within two spacings of the interface, where the kernel straddles the jump of K0 and rho.
+  double interface_vertical_error = 0, interface_horizontal_error = 0;
+  double initial_error = 0;  ///< the K0 state as built against the closed form (overburden sum)
+  double max_speed = 0;      ///< at the end [m/s]
+};
+
+/// Runs level k (dp = 0.05 m / 2^k) of pipelines/scenes/k0-layers.prm.
+K0LayersLevel run_k0_layers_level(const VerifyOptions& options, int level);
+
 }  // namespace geohazard::pipelines

@@ -17,6 +17,7 @@ int verify_dam_break(const VerifyOptions& options);
 int verify_hydrostatic(const VerifyOptions& options);
 int verify_hydrostatic_ground(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
+int verify_k0_layers(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
 int verify_fem_slope(const VerifyOptions& options);
@@ -35,6 +36,8 @@ const std::vector<VerificationCase>& verification_cases() {
        "(wall lines): pressure against rho g depth", verify_hydrostatic_ground},
       {"k0-column", "elastic soil column under gravity: sigma_v = rho g d, sigma_h = K0 sigma_v",
        verify_k0_column},
+      {"k0-layers", "two soil materials layered in a K0 column: stress in each layer against "
+       "the overburden closed form", verify_k0_layers},
       {"fem-k0-column", "FEM: laterally confined elastic column under gravity, stresses against "
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
       {"fem-slope", "FEM: factor of safety of Griffiths & Lane's (1999) 2:1 slope by strength "

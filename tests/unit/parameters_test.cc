@@ -349,3 +349,73 @@ TEST(SplitTrimmed, EdgeCases) {
   EXPECT_EQ(split_trimmed("1,2; 3,4", ';'), (V{"1,2", "3,4"}));
   EXPECT_EQ(split_trimmed("sph.water.density", '.'), (V{"sph", "water", "density"}));
 }
+
+namespace {
+/// A body with a material list: each named material gets a section of the law keys.
+ParameterSchema material_schema() {
+  ParameterSchema s;
+  s.add_real("soil", "density", 2000, 1, 1e5, "kg/m3", "density");
+  s.add_real("soil", "friction_angle", 30, 0, 70, "deg", "friction angle");
+  s.add_real("soil", "alpha", 0.1, 0, 10, "-", "artificial viscosity (a body key)");
+  s.add_text("soil", "materials", "", "material names");
+  s.add_named_sections("soil.materials", "soil", {"density", "friction_angle"});
+  return s;
+}
+}  // namespace
+
+TEST(Parameters, NamedSectionsTakeTheBodyValuesAsDefaults) {
+  const std::string dir = test_dir();
+  const std::string prm = write(dir + "/m.prm",
+                                "subsection soil\n"
+                                "  set friction_angle = 25\n"
+                                "  set materials = waste, cover\n"
+                                "  subsection cover\n"
+                                "    set density = 1800\n"
+                                "  end\n"
+                                "end\n");
+  const Parameters p = read_scene(material_schema(), prm, {"soil.waste.density=1200"});
+  EXPECT_EQ(p.real("soil.waste.density"), 1200);  // from --set
+  EXPECT_EQ(p.real("soil.cover.density"), 1800);  // from its block
+  // Not set in either block: the body's value (25), not the declared default (30).
+  EXPECT_EQ(p.real("soil.waste.friction_angle"), 25);
+  EXPECT_EQ(p.real("soil.cover.friction_angle"), 25);
+  EXPECT_FALSE(p.has("soil.cover.alpha"));  // body keys are not copied
+  // The same scene as JSON reads the same.
+  const std::string json = write(dir + "/m.json",
+                                 R"({"soil": {"friction_angle": 25, "materials": "waste, cover",)"
+                                 R"( "cover": {"density": 1800}}})");
+  const Parameters q = read_scene(material_schema(), json, {"soil.waste.density=1200"});
+  EXPECT_EQ(q.values(), p.values());
+}
+
+TEST(Parameters, NamedSectionsStayStrict) {
+  const std::string dir = test_dir();
+  auto error = [&](const std::string& name, const std::string& body) {
+    const std::string f = write(dir + "/" + name, body);
+    return input_error_message([&] { read_scene(material_schema(), f, {}); });
+  };
+  // A key unknown inside a material block is still an error with its line.
+  const std::string m1 = error("key.prm",
+                               "subsection soil\n  set materials = waste\n  subsection waste\n"
+                               "    set alpha = 1\n  end\nend\n");
+  EXPECT_NE(m1.find("alpha"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("4"), std::string::npos) << m1;
+  // A block for a material that is not listed.
+  const std::string m2 = error("unlisted.prm",
+                               "subsection soil\n  set materials = waste\n  subsection cover\n"
+                               "    set density = 1\n  end\nend\n");
+  EXPECT_NE(m2.find("cover"), std::string::npos) << m2;
+  // A value outside the range of the copied key.
+  const std::string m3 = error("range.json",
+                               R"({"soil": {"materials": "waste", "waste": {"density": 0}}})");
+  EXPECT_NE(m3.find("soil.waste.density"), std::string::npos) << m3;
+  // Names: twice, not a word, or a key of the body.
+  EXPECT_NE(error("twice.prm", "subsection soil\n  set materials = a, a\nend\n").find("twice"),
+            std::string::npos);
+  EXPECT_NE(error("word.prm", "subsection soil\n  set materials = A b\nend\n")
+                .find("soil.materials"),
+            std::string::npos);
+  EXPECT_NE(error("clash.prm", "subsection soil\n  set materials = density\nend\n")
+                .find("already a key"),
+            std::string::npos);
+}

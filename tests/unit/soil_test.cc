@@ -162,7 +162,7 @@ TEST(Soil, FreeSlipWallIsAPlaneOfSymmetryOfTheVelocityGradient) {
   g.wall_layers = 3;
   ParticleSet ps(2);
   for (Field f : soil.fields()) ps.require(f);
-  fill_particles(g, env.dp, soil.density(), 0.0, ps);
+  fill_particles(g, env.dp, {soil.density()}, 0.0, ps);
   fill_wall_fields(g, ps);
   CellGrid grid;
   grid.setup(2, {{-4 * env.dp, -env.dp, 0}}, {{(n + 1) * env.dp, (n + 1) * env.dp, 1}},

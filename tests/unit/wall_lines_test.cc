@@ -34,7 +34,7 @@ Filled fill(const std::vector<std::string>& overrides) {
   f.ps.require(Field::pressure);
   f.ps.require(Field::wall_mirror);
   f.ps.require(Field::wall_image);
-  fill_particles(f.geometry, dp, 1000, 9.81, f.ps);
+  fill_particles(f.geometry, dp, {1000}, 9.81, f.ps);
   fill_wall_fields(f.geometry, f.ps);
   return f;
 }
@@ -170,7 +170,7 @@ TEST(WallLines, WallParticlesPastAnOpenFaceMirrorInTheirLine) {
   ps.require(Field::pressure);
   ps.require(Field::wall_mirror);
   ps.require(Field::wall_image);
-  fill_particles(g, dp, 1000, 9.81, ps);
+  fill_particles(g, dp, {1000}, 9.81, ps);
   fill_wall_fields(g, ps);
   const double* x = ps.data(Field::position);
   const double* image = ps.data(Field::wall_image);

@@ -408,7 +408,7 @@ std::unique_ptr<Column> hydrostatic_column(const std::vector<std::string>& overr
   c->geometry = read_geometry(prm, env.dim, env.dp, 2 * env.h);
   c->ps = ParticleSet(env.dim);
   c->ps.require(Field::pressure);
-  env.reference_depth = fill_particles(c->geometry, env.dp, prm.real("sph.water.density"),
+  env.reference_depth = fill_particles(c->geometry, env.dp, {prm.real("sph.water.density")},
                                        -env.gravity[env.dim - 1], c->ps);
   c->water = std::make_unique<WaterModule>(prm, env);
   for (Field f : c->water->fields()) c->ps.require(f);

@@ -86,6 +86,23 @@ TEST(SoilVerification, K0ColumnLevel1) {
   EXPECT_LT(l.max_speed, 1e-4);
 }
 
+TEST(SoilVerification, K0LayersConvergeInEachLayer) {
+  const K0LayersLevel coarse = run_k0_layers_level(options("k0-layers"), 0);
+  const K0LayersLevel fine = run_k0_layers_level(options("k0-layers"), 2);
+  // The module's K0 state of the two layers is the overburden closed form (round-off).
+  EXPECT_LT(fine.initial_error, 1e-12);
+  // At rest, each layer within the 2 % of the one-layer K0 column below the top three layers
+  // and two spacings from the interface (measured: 1.1-1.4 % at dp = 0.0125 m; the 1 % target
+  // of the two-layer case is not met, docs/verification.md), converging with dp (3.7 % at
+  // dp = 0.05 m).
+  for (int layer = 0; layer < 2; ++layer) {
+    EXPECT_LT(fine.vertical_error[layer], 0.02) << "layer " << layer;
+    EXPECT_LT(fine.horizontal_error[layer], 0.02) << "layer " << layer;
+  }
+  EXPECT_LT(fine.result.error, 0.5 * coarse.result.error);
+  EXPECT_LT(fine.max_speed, 1e-4);
+}
+
 TEST(SoilVerification, BuiCollapseLevel0KeepsTheUpperLeftColumn) {
   const BuiLevel l = run_bui_level(options("bui-collapse"), 0);
   EXPECT_NEAR(l.wall_height, 0.1, 0.002);
