@@ -288,12 +288,11 @@ void SphStage::advance(double dt) {
   const std::size_t removed = sort_and_search();
   if (removed > 0) {
     loop_.n_removed += static_cast<std::int64_t>(removed);
-    std::ostringstream m;
-    m << "step " << loop_.step + 1 << ", t = " << loop_.time + dt << " s: " << removed
-      << " particle(s) left the domain box and were removed (" << loop_.n_removed
-      << " in all); the domain is the tank plus geometry.open_margin past its open faces";
-    core::Log::warning(m.str());
-    warnings_.push_back(m.str());
+    if (removed_pending_ == 0) {
+      removed_first_step_ = loop_.step + 1;
+      removed_first_time_ = loop_.time + dt;
+    }
+    removed_pending_ += static_cast<std::int64_t>(removed);
   }
   t = omp_get_wtime();
   for (auto& m : modules_) m->configuration_rates(particles_, neighbours_);
@@ -315,6 +314,7 @@ void SphStage::watch(long step) {
   const std::string message = describe(*bad, particles_, step, loop_.time);
   try {
     write_checkpoint_file();
+    report_removals();
     write_visual();
     summary_.flush();
     probes_->flush();
@@ -447,6 +447,18 @@ void SphStage::write_checkpoint_file() {
   output_seconds_ += seconds_since(t0);
 }
 
+void SphStage::report_removals() {
+  if (removed_pending_ == 0) return;
+  std::ostringstream m;
+  m << "steps " << removed_first_step_ << "-" << loop_.step << ", t = " << removed_first_time_
+    << "-" << loop_.time << " s: " << removed_pending_
+    << " particle(s) left the domain box and were removed (" << loop_.n_removed
+    << " in all); the domain is the tank plus geometry.open_margin past its open faces";
+  core::Log::warning(m.str());
+  warnings_.push_back(m.str());
+  removed_pending_ = 0;
+}
+
 void SphStage::write_outputs(bool force) {
   const double eps = 1e-12 * std::max(1.0, end_time_);
   if (force || loop_.time + eps >= loop_.next_summary) {
@@ -465,6 +477,7 @@ void SphStage::write_outputs(bool force) {
     if (probe_interval_ == 0) loop_.next_probe = loop_.time;
   }
   if (loop_.time + eps >= loop_.next_visual || force) {
+    report_removals();
     write_visual();
     while (loop_.next_visual <= loop_.time + eps)
       loop_.next_visual += visual_interval_ > 0 ? visual_interval_ : 1e300;

@@ -86,6 +86,9 @@ class SphStage {
   void advance(double dt);
   void watch(long step);
   void write_outputs(bool force);
+  /// One warning for the particles removed since the last visual file, with the running total
+  /// (a flood of one line per step is what a user cannot read).
+  void report_removals();
   void write_visual();
   void write_summary_row();
   void write_checkpoint_file();
@@ -128,6 +131,9 @@ class SphStage {
   double phase_seconds_[5] = {0, 0, 0, 0, 0};  ///< integration, sort, lists, config., forces [s]
   double last_checkpoint_wall_ = 0;
   nlohmann::json warnings_ = nlohmann::json::array();
+  std::int64_t removed_pending_ = 0;  ///< removed since the last report_removals()
+  long removed_first_step_ = 0;       ///< first step of those removals
+  double removed_first_time_ = 0;     ///< its time [s]
 
   std::vector<double> observe_times_;  ///< [s]
   Observer observer_;

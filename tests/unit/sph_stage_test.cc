@@ -128,3 +128,27 @@ TEST(SphStageObserver, RestartSkipsTheTimesAlreadyPassed) {
   // The first checkpoint (step 400) lies after t = 0 and before 0.29 s.
   EXPECT_EQ(seen.times, (std::vector<double>{0.29}));
 }
+
+TEST(SphStageWarnings, RemovalsAreReportedOncePerVisualIntervalWithTheRunningTotal) {
+  // The dam break with its right face open: water runs out of the domain over many steps.
+  pipelines::Scene scene(scene_file, {"sph.dp=0.05", "sph.end_time=1.5", "geometry.walls=left,bottom",
+                                      "geometry.open_margin=0.05", "output.visual_interval=0.5",
+                                      "output.checkpoint_wall_seconds=0"});
+  sph::SphStage& stage = *scene.sph_stage();
+  stage.set_progress(false);
+  stage.run(fresh_dir("removals"));
+  const auto report = stage.report();
+  const long removed = report["particles removed"].get<long>();
+  ASSERT_GT(removed, 10) << "the scene must lose particles over several steps";
+  std::vector<std::string> lines;
+  for (const auto& w : report["warnings"]) {
+    const std::string text = w.get<std::string>();
+    if (text.find("left the domain") != std::string::npos) lines.push_back(text);
+  }
+  // Visual files at 0, 0.5, 1.0 and 1.5 s: at most one line for each of the three intervals.
+  ASSERT_GE(lines.size(), 1u);
+  EXPECT_LE(lines.size(), 3u);
+  // The last line carries the running total.
+  EXPECT_NE(lines.back().find("(" + std::to_string(removed) + " in all)"), std::string::npos)
+      << lines.back();
+}
