@@ -28,11 +28,9 @@ std::string dp_override(double dp) {
 }
 
 /// The initial height of every moving particle by id, from the scene as built.
-std::map<std::int32_t, double> initial_heights(const std::string& scene_file,
-                                               const std::string& set_dp) {
+std::map<std::int32_t, double> initial_heights(Scene& scene) {
   std::map<std::int32_t, double> y0;
-  Scene initial(scene_file, {set_dp});
-  const auto& ps = initial.sph_stage()->particles();
+  const auto& ps = scene.sph_stage()->particles();
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.kind()[i] == sph::Kind::fluid) y0[ps.id()[i]] = ps.data(sph::Field::position)[2 * i + 1];
   return y0;
@@ -43,7 +41,8 @@ K0Level run_k0_level(const VerifyOptions& options, int level) {
   const double dp = 0.05 / std::pow(2.0, level);
   const std::string set_dp = dp_override(dp);
   const std::string scene_file = options.scenes_dir + "/k0-column.prm";
-  const std::map<std::int32_t, double> y0 = initial_heights(scene_file, set_dp);
+  Scene initial(scene_file, {set_dp});
+  const std::map<std::int32_t, double> y0 = initial_heights(initial);
   const CaseRun run = run_case(options, scene_file, {set_dp}, "k0-column-level" + std::to_string(level));
   const auto& prm = run.scene->parameters();
   const double rho = prm.real("sph.soil.density"), g = prm.real("sph.gravity");
@@ -102,12 +101,7 @@ K0LayersLevel run_k0_layers_level(const VerifyOptions& options, int level) {
   const std::string set_dp = dp_override(dp);
   const std::string scene_file = options.scenes_dir + "/k0-layers.prm";
   Scene initial(scene_file, {set_dp});
-  std::map<std::int32_t, double> y0;
-  {
-    const auto& ps = initial.sph_stage()->particles();
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.kind()[i] == sph::Kind::fluid) y0[ps.id()[i]] = ps.data(sph::Field::position)[2 * i + 1];
-  }
+  const std::map<std::int32_t, double> y0 = initial_heights(initial);
   K0LayersLevel out;
   // The closed form from the scene's keys, apart from the module's overburden sum.
   auto measure = [&](const core::Parameters& prm, const sph::ParticleSet& ps, bool initial) {
