@@ -38,6 +38,7 @@ add_subdirectory(materials)
 add_subdirectory(sph)
 add_subdirectory(meshes)
 add_subdirectory(fem_init)
+add_subdirectory(coupling)
 add_subdirectory(pipelines)
 
 enable_testing()

@@ -25,6 +25,7 @@ add_library(geohazard_pipelines
   scene.cc
   verify/verification.cc
   verify/case_runner.cc
+  verify/coupled_column.cc
   verify/dam_break.cc
   verify/hydrostatic.cc
   verify/hydrostatic_ground.cc
@@ -43,7 +44,7 @@ geohazard_target_options(geohazard_pipelines)
 target_compile_definitions(geohazard_pipelines PRIVATE
   GEOHAZARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOHAZARD_PYTHON="${GEOHAZARD_PYTHON}")
-target_link_libraries(geohazard_pipelines PUBLIC geohazard_sph geohazard_fem_init geohazard_meshes
+target_link_libraries(geohazard_pipelines PUBLIC geohazard_sph geohazard_fem_init geohazard_coupling geohazard_meshes
                                              geohazard_materials
                                              geohazard_core)
 

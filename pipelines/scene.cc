@@ -13,6 +13,7 @@
 #include "core/files.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "coupling/coupling_stage.h"
 #include "fem_init/fem_stage.h"
 #include "sph/module.h"
 #include "sph/sph_stage.h"
@@ -27,11 +28,12 @@ const char* git_revision();  // generated at build time (cmake/git_revision.cmak
 core::ParameterSchema scene_schema() {
   core::ParameterSchema s;
   s.add_text("scene", "name", "", "name of the scene; empty takes the file name without extension");
-  s.add_multiple_selection("scene", "stages", "sph", "fem|sph",
-                           "stages of the scene, in order (fem and coupling come with their "
-                           "stages)");
+  s.add_multiple_selection("scene", "stages", "sph", "fem|coupling|sph",
+                           "stages of the scene, in order: fem (initial state), coupling (SPH "
+                           "particles seeded in the FEM state, written to coupling/), sph");
   sph::SphStage::declare_parameters(s);
   fem_init::FemStage::declare_parameters(s);
+  coupling::CouplingStage::declare_parameters(s);
   return s;
 }
 
@@ -40,9 +42,36 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
   if (prm_.text("scene.name").empty()) prm_.set("scene.name", fs::path(file).stem().string());
   const auto st = stages();
   if (st.empty()) throw core::InputError(file, "scene.stages", "the scene names no stage");
-  for (const auto& s : st) {
-    if (s == "sph") sph_ = std::make_unique<sph::SphStage>(prm_);
-    if (s == "fem") fem_ = std::make_unique<fem_init::FemStage>(prm_);
+  const auto has = [&](const char* stage) { return std::find(st.begin(), st.end(), stage) != st.end(); };
+  const std::vector<std::string> order = {"fem", "coupling", "sph"};
+  for (std::size_t k = 1; k < st.size(); ++k)
+    if (std::find(order.begin(), order.end(), st[k]) <
+        std::find(order.begin(), order.end(), st[k - 1]))
+      throw core::InputError(file, "scene.stages", "stages run in the order fem, coupling, sph");
+  if (has("coupling") && !has("fem"))
+    throw core::InputError(file, "scene.stages",
+                           "the coupling stage maps the state of the fem stage: list fem before it");
+  if (has("fem") && has("sph") && !has("coupling"))
+    throw core::InputError(file, "scene.stages",
+                           "fem and sph need the coupling stage between them (scene.stages = "
+                           "fem, coupling, sph), which seeds the particles in the FEM state");
+  if (has("fem")) fem_ = std::make_unique<fem_init::FemStage>(prm_);
+  if (has("coupling")) coupling_ = std::make_unique<coupling::CouplingStage>(prm_);
+  if (has("sph") && has("coupling")) {
+    // Built after the coupling has written its particle file; the keys are checked now.
+    sph_after_coupling_ = true;
+    if (!prm_.text("geometry.particle_file").empty())
+      throw core::InputError(file, "geometry.particle_file",
+                             "with the coupling stage the particles come from its file: leave "
+                             "this key empty");
+    const auto modules = prm_.list("sph.modules");
+    if (std::find(modules.begin(), modules.end(), "soil") == modules.end() ||
+        prm_.text("sph.soil.initial_stress") != "file")
+      throw core::InputError(file, "sph.soil.initial_stress",
+                             "with the coupling stage the soil starts from the mapped stress: set "
+                             "sph.modules = soil and sph.soil.initial_stress = file");
+  } else if (has("sph")) {
+    sph_ = std::make_unique<sph::SphStage>(prm_);
   }
   if (sph_ && fem_init::mpi_size() > 1)
     throw core::InputError(file, "scene.stages", "the sph stage runs on one MPI process only");
@@ -59,6 +88,13 @@ std::string Scene::describe() const {
   for (const auto& s : used_sections()) out << ' ' << s;
   out << '\n';
   if (fem_) out << fem_->describe();
+  if (coupling_) {
+    out << "stage coupling\n  moving:";
+    for (const auto& m : prm_.list("coupling.moving")) out << ' ' << m;
+    out << "\n  particles: on the lattice of dp = " << prm_.text("sph.dp")
+        << " m, written to coupling/particles_t0.h5\n";
+  }
+  if (sph_after_coupling_) out << "stage sph\n  modules: soil, from the coupling's particles\n";
   if (sph_) {
     out << "stage sph\n  modules:";
     for (const auto& m : sph_->modules()) out << ' ' << m;
@@ -82,7 +118,8 @@ bool Scene::uses(const std::string& path) const {
   };
   if (under("scene")) return true;
   if (under("fem")) return fem_ != nullptr;
-  if (!sph_) return false;
+  if (under("coupling")) return coupling_ != nullptr;
+  if (!sph_ && !sph_after_coupling_) return false;
   if (!under("sph")) return under("geometry") || under("output") || under("probes");
   const auto registered = core::split_trimmed(sph::module_names(), '|');
   for (const auto& m : registered)
@@ -120,6 +157,10 @@ void clear_previous_output(const std::string& dir) {
 int Scene::run(const RunOptions& options) {
   const std::string dir = options.output_dir.empty() ? "out/" + name() : options.output_dir;
   const bool restart = !options.restart_file.empty();
+  if (restart && sph_after_coupling_)
+    throw core::InputError(options.restart_file, "--restart",
+                           "a scene with the coupling stage cannot be restarted yet (its SPH "
+                           "stage starts from the coupling's particle file)");
   if (restart && !fs::is_regular_file(options.restart_file))
     throw core::InputError(options.restart_file, "--restart", "checkpoint file not found");
   core::check_output_directory(dir, options.overwrite, restart);
@@ -153,6 +194,13 @@ int Scene::run(const RunOptions& options) {
       manifest["stages"]["fem"] = {{"status", "numerical failure"}, {"diagnostic", e.what()}};
       status = core::exit_numerical;
       core::Log::warning(e.what());
+    }
+  }
+  if (coupling_ && status == core::exit_ok) {
+    manifest["stages"]["coupling"] = coupling_->run(dir);
+    if (sph_after_coupling_) {
+      prm_.set("geometry.particle_file", coupling::CouplingStage::particle_file(dir));
+      sph_ = std::make_unique<sph::SphStage>(prm_);
     }
   }
   if (sph_ && status == core::exit_ok) {

@@ -14,6 +14,9 @@ class SphStage;
 namespace geohazard::fem_init {
 class FemStage;
 }
+namespace geohazard::coupling {
+class CouplingStage;
+}
 
 namespace geohazard::pipelines {
 
@@ -48,13 +51,18 @@ class Scene {
   /// Runs every stage; returns the process exit status. Throws InputError before anything is
   /// written when the output directory cannot be used.
   int run(const RunOptions& options);
+  /// The SPH stage; after the coupling stage it is built only when run() reaches it (it starts
+  /// from the particle file the coupling writes), so it is null before.
   sph::SphStage* sph_stage() { return sph_.get(); }
   fem_init::FemStage* fem_stage() { return fem_.get(); }
+  coupling::CouplingStage* coupling_stage() { return coupling_.get(); }
 
  private:
   core::Parameters prm_;
   std::unique_ptr<sph::SphStage> sph_;
   std::unique_ptr<fem_init::FemStage> fem_;
+  std::unique_ptr<coupling::CouplingStage> coupling_;
+  bool sph_after_coupling_ = false;  ///< the scene has an sph stage built from the coupling
 };
 
 }  // namespace geohazard::pipelines

@@ -18,6 +18,7 @@ int verify_hydrostatic(const VerifyOptions& options);
 int verify_hydrostatic_ground(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
 int verify_k0_layers(const VerifyOptions& options);
+int verify_coupled_column(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
 int verify_fem_slope(const VerifyOptions& options);
@@ -38,6 +39,9 @@ const std::vector<VerificationCase>& verification_cases() {
        verify_k0_column},
       {"k0-layers", "two soil materials layered in a K0 column: stress in each layer against "
        "the overburden closed form", verify_k0_layers},
+      {"coupled-k0-column", "the FEM K0 column mapped onto SPH particles (fem, coupling, sph): "
+       "mapped stress, particle mass and the drift of the mapped state at rest",
+       verify_coupled_column},
       {"fem-k0-column", "FEM: laterally confined elastic column under gravity, stresses against "
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
       {"fem-slope", "FEM: factor of safety of Griffiths & Lane's (1999) 2:1 slope by strength "

@@ -1,0 +1,7 @@
+# Coupling stage: SPH particles seeded in the FEM state's cells, fields mapped onto them.
+add_library(geohazard_coupling
+  seeding.cc
+  coupling_stage.cc
+)
+geohazard_target_options(geohazard_coupling)
+target_link_libraries(geohazard_coupling PUBLIC geohazard_core geohazard_fem_init Eigen3::Eigen)

@@ -1,0 +1,127 @@
+#include "coupling/coupling_stage.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/hdf5_file.h"
+#include "core/log.h"
+#include "core/parameters.h"
+#include "core/vtk_writer.h"
+#include "fem_init/settings.h"
+
+namespace geohazard::coupling {
+
+void CouplingStage::declare_parameters(core::ParameterSchema& s) {
+  s.add_text("coupling", "moving", "",
+             "FEM materials (physical surface names, comma list) whose cells are seeded with SPH "
+             "particles on the lattice of sph.dp from the lower corner of geometry.tank; each "
+             "becomes the SPH soil material of the same name in sph.soil.materials (or the one "
+             "material when that list is empty)");
+}
+
+CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.source_file()) {
+  moving_ = prm.list("coupling.moving");
+  if (moving_.empty())
+    throw core::InputError(scene_file_, "coupling.moving",
+                           "the coupling stage needs the moving materials (FEM material names)");
+  const fem_init::FemSettings fem = fem_init::read_settings(prm);
+  for (const auto& m : fem.materials) density_[m.name] = m.rho;
+  sph_materials_ = prm.list("sph.soil.materials");
+  for (const auto& name : moving_) {
+    if (!density_.count(name))
+      throw core::InputError(scene_file_, "coupling.moving",
+                             "'" + name + "' is not a material of fem.materials");
+    if (!sph_materials_.empty() &&
+        std::find(sph_materials_.begin(), sph_materials_.end(), name) == sph_materials_.end())
+      throw core::InputError(scene_file_, "coupling.moving",
+                             "moving material '" + name + "' is not in sph.soil.materials");
+  }
+  if (prm.integer("sph.dimension") != 2)
+    throw core::InputError(scene_file_, "sph.dimension", "the coupling stage maps 2D states");
+  dp_ = prm.real("sph.dp");
+  const auto tank = prm.tuples("geometry.tank");
+  if (tank.size() != 1 || tank.front().size() != 4)
+    throw core::InputError(scene_file_, "geometry.tank", "one 2D box x0,y0,x1,y1 expected");
+  origin_ = {tank.front()[0], tank.front()[1]};
+}
+
+std::string CouplingStage::particle_file(const std::string& output_dir) {
+  return output_dir + "/coupling/particles_t0.h5";
+}
+
+nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
+  const std::string state_file = output_dir + "/fem/fem_state.h5";
+  const fem_init::FemState state = fem_init::read_fem_state(state_file);
+  SeedOptions options;
+  options.dp = dp_;
+  options.origin = origin_;
+  for (std::size_t k = 0; k < moving_.size(); ++k) {
+    int id = -1;
+    for (const auto& [i, name] : state.material_names)
+      if (name == moving_[k]) id = i;
+    if (id < 0)
+      throw core::InputError(state_file, "material names",
+                             "moving material '" + moving_[k] + "' has no cells in the FEM state");
+    const auto it = std::find(sph_materials_.begin(), sph_materials_.end(), moving_[k]);
+    options.moving[id] = it == sph_materials_.end() ? 0 : static_cast<std::int32_t>(it - sph_materials_.begin());
+    options.density[id] = density_.at(moving_[k]);
+  }
+  particles_ = seed_particles(state, options);
+
+  nlohmann::ordered_json record;
+  record["state"] = "fem/fem_state.h5";
+  record["particle file"] = "coupling/particles_t0.h5";
+  record["dp [m]"] = dp_;
+  record["particles"] = particles_.size();
+  for (const auto& [id, fem_mass] : particles_.fem_mass) {
+    const std::string& name = state.material_names.at(id);
+    std::size_t n = 0;
+    double mass = 0;
+    for (std::size_t p = 0; p < particles_.size(); ++p)
+      if (particles_.fem_material[p] == id) {
+        ++n;
+        mass += particles_.mass[p];
+      }
+    if (n == 0) {
+      std::ostringstream m;
+      m << "moving material '" << name << "' holds no lattice point at dp = " << dp_
+        << " m (thinner than the particle spacing)";
+      throw core::InputError(scene_file_, "sph.dp", m.str());
+    }
+    record["materials"][name] = {{"particles", n},
+                                 {"FEM mass [kg/m]", fem_mass},
+                                 {"particle mass [kg/m]", mass},
+                                 {"mass per particle / (rho dp^2)", mass / double(n) /
+                                                                        (density_.at(name) * dp_ * dp_)}};
+  }
+
+  namespace fs = std::filesystem;
+  fs::create_directories(fs::path(output_dir) / "coupling");
+  {
+    core::Hdf5Writer out(particle_file(output_dir));
+    out.write("position", particles_.position);
+    out.write("material", particles_.material);
+    out.write("stress", particles_.stress);
+    out.write("mass", particles_.mass);
+    if (!particles_.pore_pressure.empty()) out.write("pore_pressure", particles_.pore_pressure);
+    out.attribute("source", state_file);
+    out.close();
+  }
+  std::vector<core::PointField> fields = {
+      {"stress [Pa]", 6, particles_.stress.data(), nullptr},
+      {"mass [kg]", 1, particles_.mass.data(), nullptr},
+      {"material [-]", 1, nullptr, particles_.material.data()},
+      {"FEM material id [-]", 1, nullptr, particles_.fem_material.data()}};
+  if (!particles_.pore_pressure.empty())
+    fields.push_back({"pore pressure [Pa]", 1, particles_.pore_pressure.data(), nullptr});
+  core::write_vtp(output_dir + "/coupling/particles_t0.vtp", 2, particles_.size(),
+                  particles_.position.data(), fields);
+  std::ostringstream m;
+  m << "coupling: " << particles_.size() << " particles seeded at dp = " << dp_ << " m";
+  core::Log::info(m.str());
+  return record;
+}
+
+}  // namespace geohazard::coupling

@@ -1,0 +1,47 @@
+#pragma once
+/// The coupling stage: seeds SPH particles in the FEM state's cells of the moving materials and
+/// maps the fields onto them (coupling/seeding.h), then writes the particle file the SPH stage
+/// starts from (coupling/particles_t0.h5: position, material, stress, mass, pore_pressure) and
+/// its ParaView view (coupling/particles_t0.vtp). Reads only fem/fem_state.h5 and the scene.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "coupling/seeding.h"
+
+namespace geohazard::core {
+class ParameterSchema;
+class Parameters;
+}  // namespace geohazard::core
+
+namespace geohazard::coupling {
+
+class CouplingStage {
+ public:
+  /// Declares coupling.*.
+  static void declare_parameters(core::ParameterSchema& schema);
+  /// Reads and checks the keys; throws InputError naming the key.
+  explicit CouplingStage(const core::Parameters& prm);
+
+  /// Maps output_dir/fem/fem_state.h5 into output_dir/coupling/; returns the record for run.json
+  /// (particles and mass per material against the FEM mass). Throws InputError naming the file
+  /// or key when a moving material is missing from the state or holds no lattice point.
+  nlohmann::ordered_json run(const std::string& output_dir);
+
+  /// The particle file run() writes under output_dir.
+  static std::string particle_file(const std::string& output_dir);
+  /// The particles of the last run().
+  const SeededParticles& particles() const { return particles_; }
+
+ private:
+  std::string scene_file_;
+  std::vector<std::string> moving_;        ///< FEM material names of the moving body
+  std::map<std::string, double> density_;  ///< FEM bulk density by material name [kg/m3]
+  std::vector<std::string> sph_materials_; ///< sph.soil.materials (empty: one material)
+  double dp_;
+  std::array<double, 2> origin_;
+  SeededParticles particles_;
+};
+
+}  // namespace geohazard::coupling
