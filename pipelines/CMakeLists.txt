@@ -26,6 +26,7 @@ add_library(geohazard_pipelines
   verify/verification.cc
   verify/case_runner.cc
   verify/coupled_column.cc
+  verify/coupled_slope.cc
   verify/dam_break.cc
   verify/hydrostatic.cc
   verify/hydrostatic_ground.cc

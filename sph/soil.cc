@@ -63,7 +63,17 @@ std::vector<std::pair<std::string, std::string>> material_sections(const core::P
 SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                            const std::string& sec) {
   const std::string& file = prm.source_file();
-  const materials::Strength st = read_strength(prm, sec);
+  materials::Strength st = read_strength(prm, sec);
+  // The trigger "strength divided by F": c' and tan(phi') of peak and residual strength, with
+  // the dilation angle kept no larger than the reduced friction angle.
+  const double F = prm.real("sph.soil.strength_factor");
+  if (F != 1) {
+    st.c0 /= F;
+    st.cr /= F;
+    st.phi0 = std::atan(std::tan(st.phi0) / F);
+    st.phir = std::atan(std::tan(st.phir) / F);
+    st.psi = std::min(st.psi, st.phi0);
+  }
   const double rho0 = prm.real(sec + ".density");
   SoilMaterial m{name,
                  sec,
@@ -169,6 +179,10 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "local damping coefficient xi_l (a -= xi_l |a + b| sign v); 0 during runout");
   s.add_real(section, "viscous_damping", 0, 0, 1e6, "1/s",
              "viscous damping coefficient C_d (a -= C_d v); 0 during runout");
+  s.add_real(section, "strength_factor", 1, 0.1, 100, "-",
+             "strength reduction factor F applied at t = 0 to every material (a failure "
+             "trigger): c' / F and tan(phi') / F for peak and residual strength, the dilation "
+             "angle capped at the reduced friction angle");
   s.add_text(section, "materials", "",
              "names of the soil materials of the body (comma list: waste, cover, ...); each has "
              "a section sph.soil.NAME with the law keys (density to wall_friction_angle), which "
@@ -187,7 +201,7 @@ std::vector<std::pair<std::string, double>> SoilModule::material_densities(
 }
 
 SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
-    : env_(env), source_file_(prm.source_file()) {
+    : env_(env), source_file_(prm.source_file()), strength_factor_(prm.real("sph.soil.strength_factor")) {
   const std::string& file = source_file_;
   c_p_ = 0;
   for (const auto& [name, sec] : material_sections(prm)) {
@@ -482,6 +496,7 @@ nlohmann::json SoilModule::report() const {
                                  : initial_stress_ == InitialStress::zero ? "zero"
                                                                           : "file"},
               {"initial_stress_file", initial_stress_file_},
+              {"strength_factor F (the law's strength is reduced by it)", strength_factor_},
               {"alpha_pi", alpha_pi_},
               {"beta_pi", beta_pi_},
               {"artificial_stress", artificial_stress_},

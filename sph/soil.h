@@ -103,6 +103,7 @@ class SoilModule : public Module {
   Environment env_;
   std::string source_file_;
   std::vector<SoilMaterial> materials_;  ///< indexed by a particle's material
+  double strength_factor_;  ///< F of sph.soil.strength_factor (applied in the materials) [-]
   double c_p_;   ///< largest P-wave speed of the materials (time step) [m/s]
   InitialStress initial_stress_;
   std::string initial_stress_file_;

@@ -19,6 +19,7 @@ int verify_hydrostatic_ground(const VerifyOptions& options);
 int verify_k0_column(const VerifyOptions& options);
 int verify_k0_layers(const VerifyOptions& options);
 int verify_coupled_column(const VerifyOptions& options);
+int verify_coupled_slope(const VerifyOptions& options);
 int verify_fem_k0_column(const VerifyOptions& options);
 int verify_bui_collapse(const VerifyOptions& options);
 int verify_fem_slope(const VerifyOptions& options);
@@ -42,6 +43,9 @@ const std::vector<VerificationCase>& verification_cases() {
       {"coupled-k0-column", "the FEM K0 column mapped onto SPH particles (fem, coupling, sph): "
        "mapped stress, particle mass and the drift of the mapped state at rest",
        verify_coupled_column},
+      {"coupled-slope", "Griffiths & Lane's slope mapped from the FEM stage: stands with its "
+       "strength, fails and runs out with the strength divided by 1.3 x FoS",
+       verify_coupled_slope},
       {"fem-k0-column", "FEM: laterally confined elastic column under gravity, stresses against "
        "the linear closed form (gravity loading and K0 procedure)", verify_fem_k0_column},
       {"fem-slope", "FEM: factor of safety of Griffiths & Lane's (1999) 2:1 slope by strength "

@@ -141,3 +141,21 @@ TEST(SoilMaterials, BadMaterialInputNamesTheKey) {
   EXPECT_NE(unlisted.find("cover"), std::string::npos) << unlisted;
   EXPECT_NE(unlisted.find("k0-layers.prm"), std::string::npos) << unlisted;
 }
+
+TEST(SoilMaterials, TheStrengthFactorDividesCohesionAndTanPhiOfEveryMaterial) {
+  const core::Parameters prm = core::read_scene(
+      pipelines::scene_schema(), layers_scene,
+      {"sph.soil.model=drucker_prager", "sph.soil.cohesion=10e3", "sph.soil.friction_angle=30",
+       "sph.soil.dilation_angle=20", "sph.soil.fill.friction_angle=40",
+       "sph.soil.strength_factor=2"});
+  SoilModule soil(prm, read_environment(prm));
+  const double degree = M_PI / 180;
+  const double phi[2] = {30 * degree, 40 * degree};
+  for (int k = 0; k < 2; ++k) {
+    const auto& st = soil.materials()[k].law.drucker_prager().strength();
+    EXPECT_DOUBLE_EQ(st.c0, 5e3);
+    EXPECT_NEAR(std::tan(st.phi0), std::tan(phi[k]) / 2, 1e-14);
+    // psi = 20 deg exceeds the reduced friction angle of the cover (16.1 deg): capped at it.
+    EXPECT_NEAR(st.psi, std::min(20 * degree, std::atan(std::tan(phi[k]) / 2)), 1e-14);
+  }
+}

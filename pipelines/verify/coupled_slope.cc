@@ -1,0 +1,105 @@
+#include "pipelines/verify/coupled_slope.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/log.h"
+#include "coupling/coupling_stage.h"
+#include "pipelines/scene.h"
+#include "pipelines/verify/case_runner.h"
+#include "sph/sph_stage.h"
+
+namespace geohazard::pipelines {
+
+namespace {
+constexpr double toe = 32.0;     ///< x of the toe of griffiths_lane_slope.geo [m]
+constexpr double height = 10.0;  ///< H [m]
+/// The FEM factor of safety of the slope at its finest mesh (docs/verification.md: 1.371) and
+/// the trigger of the case, 1.3 times it.
+constexpr double fos = 1.371, trigger = 1.3 * fos;
+/// At rest: the standing slope moves less than 1 % of H.
+constexpr double rest_target = 0.01;
+}  // namespace
+
+CoupledSlopeRun run_coupled_slope(const VerifyOptions& options, int level, double factor) {
+  const double dp = 1.0 / std::pow(2.0, level);
+  std::ostringstream set_dp, set_f;
+  set_dp.precision(17);
+  set_dp << "sph.dp=" << dp;
+  set_f.precision(17);
+  set_f << "sph.soil.strength_factor=" << factor;
+  Scene scene(options.scenes_dir + "/coupled-slope.prm", {set_dp.str(), set_f.str()});
+  std::ostringstream name;
+  name << "coupled-slope-level" << level << "-F" << factor;
+  const std::string dir = options.output_dir + "/runs/" + name.str();
+  std::filesystem::remove_all(dir);
+  RunOptions run;
+  run.output_dir = dir;
+  run.threads = options.threads;
+  run.progress = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  scene.run(run);
+  CoupledSlopeRun out;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const sph::SphStage& stage = *scene.sph_stage();
+  const auto& rows = stage.summary().rows();
+  const auto& last = rows.back();
+  out.steps = static_cast<long>(last[1]);
+  out.furthest_runout = last[4] - toe;
+  out.deposit_runout = last[7] - toe;
+  out.mass_beyond = last[8];
+  const auto& ps = stage.particles();
+  out.particles = ps.size();
+  const auto& seeded = scene.coupling_stage()->particles();
+  const double* x = ps.data(sph::Field::position);
+  const double* v = ps.data(sph::Field::velocity);
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const std::size_t p = static_cast<std::size_t>(ps.id()[i]);
+    out.max_displacement = std::max(out.max_displacement,
+                                    std::hypot(x[2 * i] - seeded.position[2 * p],
+                                               x[2 * i + 1] - seeded.position[2 * p + 1]));
+    out.max_speed = std::max(out.max_speed, std::hypot(v[2 * i], v[2 * i + 1]));
+  }
+  return out;
+}
+
+int verify_coupled_slope(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = true;
+  double previous = 0;
+  for (int k = 0; k < options.levels; ++k) {
+    const CoupledSlopeRun standing = run_coupled_slope(options, k, 1.0);
+    const CoupledSlopeRun failing = run_coupled_slope(options, k, trigger);
+    const bool stands = standing.max_displacement < rest_target * height;
+    const bool fails = failing.deposit_runout > 0.1 * height;
+    passed = passed && stands && fails;
+    const double change = k == 0 ? 1e100 : std::abs(failing.deposit_runout - previous) /
+                                               std::abs(failing.deposit_runout);
+    previous = failing.deposit_runout;
+    rows.push_back({double(k), 1.0 / std::pow(2.0, k), double(failing.particles),
+                    double(failing.steps), failing.wall_seconds, change, failing.deposit_runout,
+                    failing.furthest_runout, failing.mass_beyond, standing.max_displacement / height,
+                    standing.max_speed / std::sqrt(9.81 * height), standing.wall_seconds,
+                    stands && fails ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  coupled-slope level " << k << ": dp = " << 1.0 / std::pow(2.0, k) << " m, "
+      << failing.particles << " particles; F = 1: max displacement "
+      << standing.max_displacement << " m (" << standing.wall_seconds << " s); F = " << trigger
+      << ": deposit runout past the toe " << failing.deposit_runout << " m, furthest particle "
+      << failing.furthest_runout << " m (" << failing.wall_seconds << " s)";
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/coupled-slope.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]",
+               "error (deposit runout change from the previous level)",
+               "deposit runout past the toe [m]", "furthest particle past the toe [m]",
+               "mass beyond the deposit front [kg/m]", "standing: max displacement / H",
+               "standing: max speed / sqrt(g H)", "standing: wall [s]", "passed"},
+              rows);
+  return passed ? 0 : 1;
+}
+
+}  // namespace geohazard::pipelines

@@ -1,0 +1,27 @@
+// Griffiths & Lane's slope carried from its FEM state into SPH: with its own strength it stands,
+// with the strength divided by 1.3 times its factor of safety it fails and runs out.
+#include <gtest/gtest.h>
+
+#include "pipelines/verify/coupled_slope.h"
+
+using namespace geohazard::pipelines;
+
+TEST(CoupledSlope, StandsWithItsStrengthAndRunsOutBelowIt) {
+  VerifyOptions options;
+  options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
+  options.output_dir = testing::TempDir() + "/coupled-slope";
+  options.plots = false;
+  const double H = 10;
+  const CoupledSlopeRun standing = run_coupled_slope(options, 0, 1.0);
+  // Standing: the mapped slope moves by millimetres (measured 3 mm at dp = 0.5 m), against
+  // metres when it fails; the bound is 1 % of H.
+  EXPECT_LT(standing.max_displacement, 0.01 * H);
+  EXPECT_LE(standing.deposit_runout, 0.0);
+  const CoupledSlopeRun failing = run_coupled_slope(options, 0, 1.3 * 1.371);
+  // Failing: the mass runs past the toe by a distance of the order of H (3-4.5 m at dp = 0.5 and
+  // 0.25 m), and comes to rest within the 8 s of the run.
+  EXPECT_GT(failing.deposit_runout, 0.1 * H);
+  EXPECT_LT(failing.furthest_runout, 2.0 * H);
+  EXPECT_GT(failing.max_displacement, 0.2 * H);
+  EXPECT_LT(failing.max_speed, 0.1);
+}
