@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -42,6 +43,23 @@ CaseRun run_case(const VerifyOptions& options, const std::string& scene_file,
   out.result = stage->run(out.output_dir);
   out.summary = stage->summary().rows();
   out.summary_columns = stage->summary().columns();
+  return out;
+}
+
+SceneRun run_scene_case(const VerifyOptions& options, const std::string& scene_file,
+                        const std::vector<std::string>& overrides, const std::string& run_name) {
+  SceneRun out;
+  out.scene = std::make_shared<Scene>(options.scenes_dir + "/" + scene_file, overrides);
+  out.output_dir = options.output_dir + "/runs/" + run_name;
+  std::error_code ec;
+  fs::remove_all(out.output_dir, ec);  // Scene::run creates it (and refuses a used one)
+  RunOptions run;
+  run.output_dir = out.output_dir;
+  run.threads = options.threads;
+  run.progress = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.status = out.scene->run(run);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

@@ -37,6 +37,19 @@ CaseRun run_case(const VerifyOptions& options, const std::string& scene_file,
                  const std::vector<std::string>& overrides, const std::string& run_name,
                  std::vector<double> observe_times = {}, sph::SphStage::Observer observer = {});
 
+/// Result of a run of every stage of a scene (fem, coupling, sph), as `geohazard run` does it.
+struct SceneRun {
+  std::shared_ptr<Scene> scene;  ///< the scene, holding each stage with its final state
+  std::string output_dir;        ///< where the run wrote its files
+  double wall_seconds = 0;       ///< all stages [s]
+  int status = 0;                ///< exit status of Scene::run
+};
+
+/// Runs every stage of scene_file (relative to options.scenes_dir) with overrides into a fresh
+/// directory options.output_dir/runs/run_name, with options.threads threads and no progress line.
+SceneRun run_scene_case(const VerifyOptions& options, const std::string& scene_file,
+                        const std::vector<std::string>& overrides, const std::string& run_name);
+
 /// Runs the FEM stage of scene_file (relative to options.scenes_dir) with overrides into a
 /// fresh directory options.output_dir/runs/run_name, with options.threads OpenMP threads.
 FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_file,

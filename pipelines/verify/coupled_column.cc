@@ -1,14 +1,13 @@
 #include "pipelines/verify/coupled_column.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <sstream>
 
 #include "core/log.h"
 #include "coupling/coupling_stage.h"
+#include "fem_init/settings.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
 #include "sph/sph_stage.h"
@@ -26,23 +25,16 @@ CoupledColumnLevel run_coupled_column_level(const VerifyOptions& options, int le
   std::ostringstream set_dp;
   set_dp.precision(17);
   set_dp << "sph.dp=" << dp;
-  Scene scene(options.scenes_dir + "/coupled-k0-column.prm",
-              {set_dp.str(), "fem.refinements=" + std::to_string(level)});
-  const std::string dir = options.output_dir + "/runs/coupled-k0-column-level" + std::to_string(level);
-  std::filesystem::remove_all(dir);
-  RunOptions run;
-  run.output_dir = dir;
-  run.threads = options.threads;
-  run.progress = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  scene.run(run);
+  const SceneRun run = run_scene_case(options, "coupled-k0-column.prm",
+                                      {set_dp.str(), "fem.refinements=" + std::to_string(level)},
+                                      "coupled-k0-column-level" + std::to_string(level));
+  Scene& scene = *run.scene;
   CoupledColumnLevel out;
-  out.wall_seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
+  out.wall_seconds_total = run.wall_seconds;
   const auto& prm = scene.parameters();
   const double g = prm.real("fem.gravity");
-  // The FEM material of the column: 'soil: rho = 2000, E = 1e7, nu = 0.3' (the scene's line).
-  const double rho = 2000, nu = 0.3, K0 = nu / (1 - nu);
+  const fem_init::MaterialProperties& soil = fem_init::read_settings(prm).materials.at(0);
+  const double rho = soil.rho, K0 = soil.k0_value();
   const auto& seeded = scene.coupling_stage()->particles();
   double mass = 0, fem_mass = 0;
   for (double m : seeded.mass) mass += m;

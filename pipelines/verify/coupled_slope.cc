@@ -1,8 +1,6 @@
 #include "pipelines/verify/coupled_slope.h"
 
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <sstream>
 
 #include "core/log.h"
@@ -30,19 +28,12 @@ CoupledSlopeRun run_coupled_slope(const VerifyOptions& options, int level, doubl
   set_dp << "sph.dp=" << dp;
   set_f.precision(17);
   set_f << "sph.soil.strength_factor=" << factor;
-  Scene scene(options.scenes_dir + "/coupled-slope.prm", {set_dp.str(), set_f.str()});
   std::ostringstream name;
   name << "coupled-slope-level" << level << "-F" << factor;
-  const std::string dir = options.output_dir + "/runs/" + name.str();
-  std::filesystem::remove_all(dir);
-  RunOptions run;
-  run.output_dir = dir;
-  run.threads = options.threads;
-  run.progress = false;
-  const auto t0 = std::chrono::steady_clock::now();
-  scene.run(run);
+  const SceneRun run = run_scene_case(options, "coupled-slope.prm", {set_dp.str(), set_f.str()}, name.str());
+  Scene& scene = *run.scene;
   CoupledSlopeRun out;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_seconds = run.wall_seconds;
   const sph::SphStage& stage = *scene.sph_stage();
   const auto& rows = stage.summary().rows();
   const auto& last = rows.back();
