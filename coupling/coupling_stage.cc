@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/hdf5_file.h"
 #include "core/log.h"
 #include "core/parameters.h"
@@ -19,6 +20,10 @@ void CouplingStage::declare_parameters(core::ParameterSchema& s) {
              "particles on the lattice of sph.dp from the lower corner of geometry.tank; each "
              "becomes the SPH soil material of the same name in sph.soil.materials (or the one "
              "material when that list is empty)");
+  s.add_text("coupling", "rigid", "",
+             "FEM materials (comma list) that stay in place as the ground: their boundary with "
+             "the moving materials and their upward-facing outer boundary become SPH wall lines "
+             "(added to geometry.wall_lines; written to coupling/ground.csv)");
 }
 
 CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.source_file()) {
@@ -29,6 +34,15 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
   const fem_init::FemSettings fem = fem_init::read_settings(prm);
   for (const auto& m : fem.materials) density_[m.name] = m.rho;
   sph_materials_ = prm.list("sph.soil.materials");
+  rigid_ = prm.list("coupling.rigid");
+  for (const auto& name : rigid_) {
+    if (!density_.count(name))
+      throw core::InputError(scene_file_, "coupling.rigid",
+                             "'" + name + "' is not a material of fem.materials");
+    if (std::find(moving_.begin(), moving_.end(), name) != moving_.end())
+      throw core::InputError(scene_file_, "coupling.rigid",
+                             "'" + name + "' is listed as moving and as rigid");
+  }
   for (const auto& name : moving_) {
     if (!density_.count(name))
       throw core::InputError(scene_file_, "coupling.moving",
@@ -45,6 +59,16 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
   if (tank.size() != 1 || tank.front().size() != 4)
     throw core::InputError(scene_file_, "geometry.tank", "one 2D box x0,y0,x1,y1 expected");
   origin_ = {tank.front()[0], tank.front()[1]};
+}
+
+std::string CouplingStage::wall_lines() const {
+  std::ostringstream out;
+  out.precision(17);
+  for (std::size_t l = 0; l < ground_.size(); ++l) {
+    if (l > 0) out << "; ";
+    for (std::size_t k = 0; k < ground_[l].size(); ++k) out << (k > 0 ? "," : "") << ground_[l][k];
+  }
+  return out.str();
 }
 
 std::string CouplingStage::particle_file(const std::string& output_dir) {
@@ -69,6 +93,12 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     options.density[id] = density_.at(moving_[k]);
   }
   particles_ = seed_particles(state, options);
+  std::vector<int> rigid_ids;
+  for (const auto& name : rigid_) {
+    for (const auto& [i, n] : state.material_names)
+      if (n == name) rigid_ids.push_back(i);
+  }
+  ground_ = ground_lines(state, rigid_ids);
 
   nlohmann::ordered_json record;
   record["state"] = "fem/fem_state.h5";
@@ -109,6 +139,16 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     out.attribute("source", state_file);
     out.close();
   }
+  {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "line,x [m],y [m]\n";
+    for (std::size_t l = 0; l < ground_.size(); ++l)
+      for (std::size_t k = 0; k + 1 < ground_[l].size(); k += 2)
+        csv << l << ',' << ground_[l][k] << ',' << ground_[l][k + 1] << '\n';
+    core::write_file_atomically(output_dir + "/coupling/ground.csv", csv.str());
+  }
+  record["ground lines"] = ground_.size();
   std::vector<core::PointField> fields = {
       {"stress [Pa]", 6, particles_.stress.data(), nullptr},
       {"mass [kg]", 1, particles_.mass.data(), nullptr},

@@ -33,15 +33,20 @@ class CouplingStage {
   static std::string particle_file(const std::string& output_dir);
   /// The particles of the last run().
   const SeededParticles& particles() const { return particles_; }
+  /// The ground lines of the last run() from the rigid materials (coupling/seeding.h:
+  /// ground_lines), as the value of geometry.wall_lines ("x0,y0,x1,y1,...; ..."), empty if none.
+  std::string wall_lines() const;
 
  private:
   std::string scene_file_;
   std::vector<std::string> moving_;        ///< FEM material names of the moving body
+  std::vector<std::string> rigid_;         ///< FEM material names of the rigid ground
   std::map<std::string, double> density_;  ///< FEM bulk density by material name [kg/m3]
   std::vector<std::string> sph_materials_; ///< sph.soil.materials (empty: one material)
   double dp_;
   std::array<double, 2> origin_;
   SeededParticles particles_;
+  std::vector<std::vector<double>> ground_;  ///< polylines x0, y0, x1, y1, ... [m]
 };
 
 }  // namespace geohazard::coupling

@@ -118,6 +118,58 @@ long CellLocator::find(double x, double y) const {
   return best;
 }
 
+std::vector<std::vector<double>> ground_lines(const fem_init::FemState& s,
+                                              const std::vector<int>& rigid_ids) {
+  using Point = std::pair<double, double>;
+  auto rigid = [&](std::size_t c) {
+    return std::find(rigid_ids.begin(), rigid_ids.end(), s.material_id[c]) != rigid_ids.end();
+  };
+  // Every cell edge a -> b (counter-clockwise in its cell), keyed by its end points: an edge
+  // shared by two cells appears once in each direction.
+  std::map<std::pair<Point, Point>, std::size_t> edges;
+  for (std::size_t c = 0; c < s.n_cells; ++c)
+    for (int k = 0; k < 4; ++k) {
+      const double* a = corner(s, c, k);
+      const double* b = corner(s, c, k + 1);
+      edges[{{a[0], a[1]}, {b[0], b[1]}}] = c;
+    }
+  // Ground segments, run with the rigid cell on the right: the reverse of the rigid cell's own
+  // counter-clockwise edge.
+  std::map<Point, Point> next;
+  for (const auto& [edge, c] : edges) {
+    if (!rigid(c)) continue;
+    const auto twin = edges.find({edge.second, edge.first});
+    bool ground = false;
+    if (twin != edges.end()) {
+      ground = !rigid(twin->second);
+    } else {
+      // Outer boundary: the outward normal of a -> b (counter-clockwise) is (dy, -dx) / |ab|.
+      const double dx = edge.second.first - edge.first.first, dy = edge.second.second - edge.first.second;
+      ground = -dx > 1e-3 * std::hypot(dx, dy);
+    }
+    if (ground) next[edge.second] = edge.first;
+  }
+  // Chain the segments into polylines, starting at points no segment ends at.
+  std::map<Point, int> ends;
+  for (const auto& [from, to] : next) ends[to] += 1;
+  std::vector<std::vector<double>> lines;
+  auto follow = [&](Point p) {
+    std::vector<double> line = {p.first, p.second};
+    for (auto it = next.find(p); it != next.end(); it = next.find(p)) {
+      p = it->second;
+      next.erase(it);
+      line.insert(line.end(), {p.first, p.second});
+    }
+    lines.push_back(std::move(line));
+  };
+  std::vector<Point> starts;
+  for (const auto& [from, to] : next)
+    if (!ends.count(from)) starts.push_back(from);
+  for (const Point& p : starts) follow(p);
+  while (!next.empty()) follow(next.begin()->first);  // closed loops
+  return lines;
+}
+
 SeededParticles seed_particles(const fem_init::FemState& s, const SeedOptions& o) {
   SeededParticles out;
   const CellLocator locator(s);

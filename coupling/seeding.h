@@ -52,6 +52,14 @@ struct SeededParticles {
   std::size_t size() const { return material.size(); }
 };
 
+/// The ground of the moving body as polylines (x0, y0, x1, y1, ... per line, closed when the last
+/// point repeats the first), oriented like geometry.wall_lines, the rigid material on the right
+/// of the direction of travel: every edge of a rigid cell that a moving cell shares, and every
+/// edge of a rigid cell on the outer boundary of the mesh that faces up (the runout path over
+/// the rigid ground beyond the moving body). The base and the sides of the mesh are left out.
+std::vector<std::vector<double>> ground_lines(const fem_init::FemState& state,
+                                              const std::vector<int>& rigid_ids);
+
 /// Seeds and maps. The mass of each material's particles is its FEM mass shared equally, so
 /// that the particles carry the mass of the mesh, not that of the lattice points' squares.
 SeededParticles seed_particles(const fem_init::FemState& state, const SeedOptions& options);

@@ -200,6 +200,11 @@ int Scene::run(const RunOptions& options) {
     manifest["stages"]["coupling"] = coupling_->run(dir);
     if (sph_after_coupling_) {
       prm_.set("geometry.particle_file", coupling::CouplingStage::particle_file(dir));
+      const std::string ground = coupling_->wall_lines();
+      if (!ground.empty()) {
+        const std::string& given = prm_.text("geometry.wall_lines");
+        prm_.set("geometry.wall_lines", given.empty() ? ground : given + "; " + ground);
+      }
       sph_ = std::make_unique<sph::SphStage>(prm_);
     }
   }

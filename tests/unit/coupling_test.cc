@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <set>
@@ -137,4 +138,36 @@ TEST(CouplingScene, BadStagesAndKeysNameTheKey) {
   pipelines::Scene mapped(scene, {"scene.stages=fem,coupling"});
   EXPECT_EQ(mapped.sph_stage(), nullptr);
   EXPECT_NE(mapped.coupling_stage(), nullptr);
+}
+
+namespace {
+/// Unit squares [x, x+1] x [y, y+1] of the given materials, corners counter-clockwise.
+fem_init::FemState squares(const std::vector<std::array<int, 3>>& cells) {
+  fem_init::FemState s;
+  s.n_cells = cells.size();
+  s.points_per_cell = 1;
+  for (const auto& [x, y, material] : cells) {
+    s.material_id.push_back(material);
+    s.vertices.insert(s.vertices.end(), {double(x), double(y), x + 1.0, double(y), x + 1.0,
+                                         y + 1.0, double(x), y + 1.0});
+    s.xy.insert(s.xy.end(), {x + 0.5, y + 0.5});
+    s.weight.push_back(1);
+  }
+  return s;
+}
+}  // namespace
+
+TEST(GroundLines, FollowTheRigidMaterialUnderAndBesideTheMovingOne) {
+  // Rigid (3) under a moving cell (1) and beyond its toe: the interface, then the rigid ground's
+  // upward face, as one line run left to right (the rigid material on its right).
+  const auto flat = coupling::ground_lines(squares({{0, 0, 3}, {1, 0, 3}, {0, 1, 1}}), {3});
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_EQ(flat[0], (std::vector<double>{0, 1, 1, 1, 2, 1}));
+  // A rigid step beside the moving cell: up its face (rigid on the right) and over its top; the
+  // rigid cells' shared edge, the base and the sides are not ground.
+  const auto step = coupling::ground_lines(squares({{0, 0, 3}, {1, 0, 3}, {0, 1, 1}, {1, 1, 3}}), {3});
+  ASSERT_EQ(step.size(), 1u);
+  EXPECT_EQ(step[0], (std::vector<double>{0, 1, 1, 1, 1, 2, 2, 2}));
+  // No rigid material: no ground.
+  EXPECT_TRUE(coupling::ground_lines(squares({{0, 0, 1}}), {3}).empty());
 }
