@@ -2,6 +2,7 @@
 add_library(geohazard_coupling
   seeding.cc
   coupling_stage.cc
+  at_rest.cc
 )
 geohazard_target_options(geohazard_coupling)
-target_link_libraries(geohazard_coupling PUBLIC geohazard_core geohazard_fem_init Eigen3::Eigen)
+target_link_libraries(geohazard_coupling PUBLIC geohazard_core geohazard_fem_init geohazard_sph Eigen3::Eigen)

@@ -24,6 +24,17 @@ void CouplingStage::declare_parameters(core::ParameterSchema& s) {
              "FEM materials (comma list) that stay in place as the ground: their boundary with "
              "the moving materials and their upward-facing outer boundary become SPH wall lines "
              "(added to geometry.wall_lines; written to coupling/ground.csv)");
+  s.add_real("coupling", "at_rest_time", 0, 0, 1e6, "s",
+             "settling time of the at-rest check: the mapped state run in SPH under gravity with "
+             "strength_factor 1 (files in coupling/at_rest/), its stress drift and speed "
+             "reported in run.json; 0: no check");
+  s.add_real("coupling", "at_rest_damping", 0, 0, 1e6, "1/s",
+             "viscous damping C_d during the at-rest check; 0 keeps sph.soil.viscous_damping");
+  s.add_real("coupling", "at_rest_limit", 0.02, 0, 10, "-",
+             "largest stress drift relative to the local |sigma_v| (below three spacings) that "
+             "passes the at-rest check");
+  s.add_bool("coupling", "require_at_rest", false,
+             "stop with exit status 3 before the runout when the at-rest check fails");
 }
 
 CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.source_file()) {

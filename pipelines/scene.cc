@@ -13,6 +13,7 @@
 #include "core/files.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "coupling/at_rest.h"
 #include "coupling/coupling_stage.h"
 #include "fem_init/fem_stage.h"
 #include "sph/module.h"
@@ -57,6 +58,10 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
                            "fem, coupling, sph), which seeds the particles in the FEM state");
   if (has("fem")) fem_ = std::make_unique<fem_init::FemStage>(prm_);
   if (has("coupling")) coupling_ = std::make_unique<coupling::CouplingStage>(prm_);
+  if (prm_.real("coupling.at_rest_time") > 0 && !(has("coupling") && has("sph")))
+    throw core::InputError(file, "coupling.at_rest_time",
+                           "the at-rest check runs the mapped state in SPH: it needs the stages "
+                           "fem, coupling, sph");
   if (has("sph") && has("coupling")) {
     // Built after the coupling has written its particle file; the keys are checked now.
     sph_after_coupling_ = true;
@@ -154,6 +159,34 @@ void clear_previous_output(const std::string& dir) {
 }
 }  // namespace
 
+int Scene::check_at_rest(const std::string& dir, nlohmann::ordered_json& record) {
+  const double time = prm_.real("coupling.at_rest_time");
+  if (time <= 0) return core::exit_ok;
+  const coupling::AtRestResult r =
+      coupling::check_at_rest(prm_, coupling_->particles(), dir + "/coupling/at_rest", time,
+                              prm_.real("coupling.at_rest_damping"));
+  const double limit = prm_.real("coupling.at_rest_limit");
+  const bool passed = r.stress_drift <= limit;
+  nlohmann::ordered_json rest = r.record();
+  rest["limit"] = limit;
+  rest["passed"] = passed;
+  record["at rest"] = rest;
+  std::ostringstream m;
+  m << "coupling: after " << time << " s at rest the stress drifted by " << 100 * r.stress_drift
+    << " % of the local vertical stress (limit " << 100 * limit << " %) at particle "
+    << r.particle << " (" << r.x << ", " << r.y << " m); largest speed " << r.speed_ratio
+    << " sqrt(g H), largest displacement " << r.max_displacement << " m";
+  if (passed) {
+    core::Log::info(m.str());
+    return core::exit_ok;
+  }
+  core::Log::warning(m.str());
+  if (!prm_.boolean("coupling.require_at_rest")) return core::exit_ok;
+  std::cerr << "error: the mapped state is not at rest (coupling.require_at_rest): the runout "
+               "does not start\n";
+  return core::exit_numerical;
+}
+
 int Scene::run(const RunOptions& options) {
   const std::string dir = options.output_dir.empty() ? "out/" + name() : options.output_dir;
   const bool restart = !options.restart_file.empty();
@@ -205,9 +238,10 @@ int Scene::run(const RunOptions& options) {
         const std::string& given = prm_.text("geometry.wall_lines");
         prm_.set("geometry.wall_lines", given.empty() ? ground : given + "; " + ground);
       }
-      sph_ = std::make_unique<sph::SphStage>(prm_);
+      status = check_at_rest(dir, manifest["stages"]["coupling"]);
     }
   }
+  if (sph_after_coupling_ && status == core::exit_ok) sph_ = std::make_unique<sph::SphStage>(prm_);
   if (sph_ && status == core::exit_ok) {
     sph_->set_progress(options.progress);
     nlohmann::ordered_json stage;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/parameters.h"
 
 namespace geohazard::sph {
@@ -58,6 +60,10 @@ class Scene {
   coupling::CouplingStage* coupling_stage() { return coupling_.get(); }
 
  private:
+  /// The at-rest check of the mapped state (coupling.at_rest_time > 0) into record; returns
+  /// exit_numerical when it fails and the scene requires it (coupling.require_at_rest).
+  int check_at_rest(const std::string& dir, nlohmann::ordered_json& record);
+
   core::Parameters prm_;
   std::unique_ptr<sph::SphStage> sph_;
   std::unique_ptr<fem_init::FemStage> fem_;

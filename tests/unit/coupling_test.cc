@@ -134,6 +134,8 @@ TEST(CouplingScene, BadStagesAndKeysNameTheKey) {
   EXPECT_NE(unknown.find("'waste' is not a material of fem.materials"), std::string::npos) << unknown;
   EXPECT_NE(message({"sph.soil.initial_stress=k0"}).find("sph.soil.initial_stress"), std::string::npos);
   EXPECT_NE(message({"geometry.particle_file=x.h5"}).find("geometry.particle_file"), std::string::npos);
+  EXPECT_NE(message({"scene.stages=fem,coupling", "coupling.at_rest_time=1"}).find("coupling.at_rest_time"),
+            std::string::npos);
   // A scene of fem and coupling alone maps the state without an SPH stage.
   pipelines::Scene mapped(scene, {"scene.stages=fem,coupling"});
   EXPECT_EQ(mapped.sph_stage(), nullptr);

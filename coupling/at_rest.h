@@ -1,0 +1,36 @@
+#pragma once
+/// The at-rest check of a mapped state: the particles the coupling seeded, run in SPH under
+/// gravity with the scene's own strength (no trigger) for a settling time, must stay put. Its
+/// measures go to run.json; a scene may require it to pass before the runout starts.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "coupling/seeding.h"
+
+namespace geohazard::core {
+class Parameters;
+}
+
+namespace geohazard::coupling {
+
+struct AtRestResult {
+  double time = 0;            ///< settling time run [s]
+  /// Largest |sigma(t) - sigma(0)| over the stress components, relative to the particle's own
+  /// initial |sigma_v|, among particles deeper than three spacings below the top of their column
+  /// (the kernel is truncated above) [-].
+  double stress_drift = 0;
+  double speed_ratio = 0;     ///< largest speed at the end over sqrt(g H), H the body's height [-]
+  double max_displacement = 0;  ///< [m]
+  long particle = -1;           ///< id of the particle with the largest drift
+  double x = 0, y = 0;          ///< its initial position [m]
+  nlohmann::ordered_json record() const;
+};
+
+/// Runs the mapped particles (the scene's particle file, already written) for time [s] in SPH
+/// with strength_factor 1 and viscous damping C_d [1/s] (0 keeps the scene's), writing its files
+/// to output_dir (its own sph/ below). prm is the scene with geometry.particle_file set.
+AtRestResult check_at_rest(const core::Parameters& prm, const SeededParticles& seeded,
+                           const std::string& output_dir, double time, double damping);
+
+}  // namespace geohazard::coupling
