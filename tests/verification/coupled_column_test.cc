@@ -2,6 +2,8 @@
 // the closed form, the particle mass against the FEM mass, and the mapped state at rest.
 #include <gtest/gtest.h>
 
+#include "tests/verification/verify_test_support.h"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,10 +14,7 @@
 using namespace geohazard::pipelines;
 
 TEST(CoupledColumn, MappedStateMatchesTheClosedFormAndStaysAtRest) {
-  VerifyOptions options;
-  options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
-  options.output_dir = testing::TempDir() + "/coupled-k0-column";
-  options.plots = false;
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column");
   const CoupledColumnLevel l = run_coupled_column_level(options, 1);
   // Quadratic elements hold the linear geostatic stress exactly and the least-squares fit per
   // cell reproduces it: the mapped stress is the closed form to round-off (target 1 %).
@@ -31,9 +30,7 @@ TEST(CoupledColumn, MappedStateMatchesTheClosedFormAndStaysAtRest) {
 }
 
 TEST(CoupledColumn, TheAtRestCheckReportsTheDriftAndCanStopTheRunout) {
-  VerifyOptions options;
-  options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
-  options.output_dir = testing::TempDir() + "/coupled-k0-column-at-rest";
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-at-rest");
   auto at_rest = [](const SceneRun& run) {
     std::ifstream in(run.output_dir + "/run.json");
     return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];

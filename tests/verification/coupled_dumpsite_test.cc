@@ -3,6 +3,8 @@
 // halved runs out past both toes.
 #include <gtest/gtest.h>
 
+#include "tests/verification/verify_test_support.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,9 +17,7 @@ using namespace geohazard;
 using namespace geohazard::pipelines;
 
 TEST(CoupledDumpsite, TheWasteKeepsItsMassStaysOnTheGroundAndRunsOutPastBothToes) {
-  VerifyOptions options;
-  options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
-  options.output_dir = testing::TempDir() + "/coupled-dumpsite";
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-dumpsite");
   const SceneRun run = run_scene_case(options, "coupled-dumpsite.prm", {"sph.end_time=20"}, "run");
   ASSERT_EQ(run.status, 0);
   Scene& scene = *run.scene;

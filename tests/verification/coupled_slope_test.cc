@@ -2,15 +2,14 @@
 // with the strength divided by 1.3 times its factor of safety it fails and runs out.
 #include <gtest/gtest.h>
 
+#include "tests/verification/verify_test_support.h"
+
 #include "pipelines/verify/coupled_slope.h"
 
 using namespace geohazard::pipelines;
 
 TEST(CoupledSlope, StandsWithItsStrengthAndRunsOutBelowIt) {
-  VerifyOptions options;
-  options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
-  options.output_dir = testing::TempDir() + "/coupled-slope";
-  options.plots = false;
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-slope");
   const double H = 10;
   const CoupledSlopeRun standing = run_coupled_slope(options, 0, 1.0);
   // Standing: the mapped slope moves by millimetres (measured 3 mm at dp = 0.5 m), against

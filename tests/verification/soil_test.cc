@@ -28,18 +28,14 @@
 #include "sph/sph_stage.h"
 #include "pipelines/verify/bui_collapse.h"
 #include "pipelines/verify/k0_column.h"
+#include "tests/verification/verify_test_support.h"
 #include "pipelines/verify/vertical_cut.h"
 
 using namespace geohazard;
 using namespace geohazard::pipelines;
 
 namespace {
-VerifyOptions options(const std::string& name) {
-  VerifyOptions o;
-  o.output_dir = testing::TempDir() + "/" + name;
-  o.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
-  return o;
-}
+VerifyOptions options(const std::string& name) { return testing_support::verify_options(name); }
 
 /// Runs the Bui scene with overrides; returns the stage result, or sets `failed` with the
 /// diagnostic of the stability watch.
