@@ -426,7 +426,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
 
 std::size_t SoilModule::bytes() const {
   return has_artificial_stress_.capacity() + has_image_.capacity() +
-         (pair_record_.capacity() + volume_.capacity() + sound_speed_.capacity()) * sizeof(double);
+         (pair_record_.capacity() + volume_.capacity()) * sizeof(double);
 }
 
 double SoilModule::stable_time_step(const ParticleSet& ps) const {

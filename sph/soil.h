@@ -132,9 +132,6 @@ class SoilModule : public Module {
   std::vector<double> pair_record_;
   /// Per particle V = m / rho, read by the 2D AVX2 velocity gradient sum [m3].
   std::vector<double> volume_;
-  /// Per particle c_p of its material, for the artificial viscosity of a pair between two
-  /// materials (mean of the two); empty with one material [m/s].
-  std::vector<double> sound_speed_;
 };
 
 }  // namespace geohazard::sph

@@ -418,11 +418,6 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   // uniform stress across a jump in density (the interface of two materials, and the walls,
   // which keep the density of material 0). The vectorised sums serve one material only.
   const bool multi = materials_.size() > 1;
-  if (multi) {
-    sound_speed_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) sound_speed_[i] = materials_[ps.material()[i]].c_p;
-  }
-  const double* c_mat = multi ? sound_speed_.data() : nullptr;
   const double alpha_pi = alpha_pi_, alpha_c = alpha_pi_ * c_p_, beta = beta_pi_;
   const double inv_w_dp = 1.0 / w_dp_, as_eta = as_eta_;
   const bool slip = wall_ != Wall::no_slip, friction = wall_ == Wall::friction;
@@ -549,7 +544,10 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
       const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
       const double alpha_cij =
-          multi ? alpha_pi * (c_mat[i] + (wall_j ? 0.0 : 0.5 * (c_mat[j] - c_mat[i]))) : alpha_c;
+          multi ? alpha_pi * (table[material[i]].c_p +
+                              (wall_j ? 0.0
+                                      : 0.5 * (table[material[j]].c_p - table[material[i]].c_p)))
+                : alpha_c;
       const double pi_ij = (-alpha_cij * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
       mu_i = std::max(mu_i, -mu);
       const double inv_rho_j2 = 1.0 / (rho_j * rho_j), inv_rho_ij = 1.0 / (rho_i * rho_j);
