@@ -65,10 +65,7 @@ double BuiLevel::failure_angle_at(double time) const {
 BuiLevel run_bui_level(const VerifyOptions& options, int level,
                        const std::vector<std::string>& overrides) {
   const double dp = 0.004 / std::pow(2.0, level);
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  std::vector<std::string> all = {set_dp.str()};
+  std::vector<std::string> all = {setting("sph.dp", dp)};
   all.insert(all.end(), overrides.begin(), overrides.end());
   const std::string scene_file = options.scenes_dir + "/bui-collapse.prm";
   InitialPositions x0;

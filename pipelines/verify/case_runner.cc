@@ -72,6 +72,13 @@ FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_f
   return out;
 }
 
+std::string setting(const std::string& key, double value) {
+  std::ostringstream s;
+  s.precision(17);
+  s << key << "=" << value;
+  return s.str();
+}
+
 LevelResult level_result(const CaseRun& run, int level, double dp) {
   LevelResult r;
   r.level = level;

@@ -59,6 +59,10 @@ FemCaseRun run_fem_case(const VerifyOptions& options, const std::string& scene_f
 /// case sets error and passed.
 LevelResult level_result(const CaseRun& run, int level, double dp);
 
+/// The override "key=value" with the value in full precision (17 significant digits), as
+/// Scene takes it.
+std::string setting(const std::string& key, double value);
+
 /// Writes rows as CSV with the header; values are written with 8 significant digits.
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::vector<double>>& rows);

@@ -22,11 +22,8 @@ constexpr double height = 10.0, width = 1.0;  ///< the column of k0_column.geo [
 
 CoupledColumnLevel run_coupled_column_level(const VerifyOptions& options, int level) {
   const double dp = 0.25 / std::pow(2.0, level);
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
   const SceneRun run = run_scene_case(options, "coupled-k0-column.prm",
-                                      {set_dp.str(), "fem.refinements=" + std::to_string(level)},
+                                      {setting("sph.dp", dp), "fem.refinements=" + std::to_string(level)},
                                       "coupled-k0-column-level" + std::to_string(level));
   Scene& scene = *run.scene;
   CoupledColumnLevel out;

@@ -23,14 +23,9 @@ constexpr double rest_target = 0.01;
 
 CoupledSlopeRun run_coupled_slope(const VerifyOptions& options, int level, double factor) {
   const double dp = 1.0 / std::pow(2.0, level);
-  std::ostringstream set_dp, set_f;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  set_f.precision(17);
-  set_f << "sph.soil.strength_factor=" << factor;
   std::ostringstream name;
   name << "coupled-slope-level" << level << "-F" << factor;
-  const SceneRun run = run_scene_case(options, "coupled-slope.prm", {set_dp.str(), set_f.str()}, name.str());
+  const SceneRun run = run_scene_case(options, "coupled-slope.prm", {setting("sph.dp", dp), setting("sph.soil.strength_factor", factor)}, name.str());
   Scene& scene = *run.scene;
   CoupledSlopeRun out;
   out.wall_seconds = run.wall_seconds;

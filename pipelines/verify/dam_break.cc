@@ -39,17 +39,9 @@ const DamBreakSetup& koshizuka_oka() {
 DamBreakLevel run_dam_break_level(const VerifyOptions& options, const DamBreakSetup& setup,
                                   int level) {
   const double dp = setup.a / (20.0 * std::pow(2.0, level));
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  std::vector<std::string> overrides{set_dp.str()};
-  if (!setup.tau.empty()) {
-    // A level gauge on the first column of particles at the back wall.
-    std::ostringstream gauge;
-    gauge.precision(17);
-    gauge << "probes.gauges=" << 0.5 * dp;
-    overrides.push_back(gauge.str());
-  }
+  std::vector<std::string> overrides{setting("sph.dp", dp)};
+  // A level gauge on the first column of particles at the back wall.
+  if (!setup.tau.empty()) overrides.push_back(setting("probes.gauges", 0.5 * dp));
   const CaseRun run = run_case(options, options.scenes_dir + "/" + setup.scene, overrides,
                                setup.name + "-level" + std::to_string(level));
   DamBreakLevel out;

@@ -35,10 +35,7 @@ PressureError hydrostatic_error(const sph::ParticleSet& ps, double rho0, double 
 
 HydrostaticLevel run_hydrostatic_level(const VerifyOptions& options, int level) {
   const double dp = 0.05 / std::pow(2.0, level);
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  const CaseRun run = run_case(options, options.scenes_dir + "/hydrostatic.prm", {set_dp.str()},
+  const CaseRun run = run_case(options, options.scenes_dir + "/hydrostatic.prm", {setting("sph.dp", dp)},
                                "hydrostatic-level" + std::to_string(level));
   const sph::SphStage& stage = *run.scene->sph_stage();
   const auto& ps = stage.particles();

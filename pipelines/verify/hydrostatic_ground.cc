@@ -23,10 +23,7 @@ constexpr double target = 0.015;
 GroundLevel run_hydrostatic_ground_level(const VerifyOptions& options, const std::string& name,
                                          int level) {
   const double dp = 0.05 / std::pow(2.0, level);
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  const CaseRun run = run_case(options, options.scenes_dir + "/" + name + ".prm", {set_dp.str()},
+  const CaseRun run = run_case(options, options.scenes_dir + "/" + name + ".prm", {setting("sph.dp", dp)},
                                name + "-level" + std::to_string(level));
   const auto& prm = run.scene->parameters();
   const auto& ps = run.scene->sph_stage()->particles();

@@ -20,13 +20,6 @@ constexpr double cover_height = 0.5;  ///< H_1 of k0-layers.prm [m]
 /// Target of issue 18 for the two-layer column: 1 % in each layer.
 constexpr double layers_target = 0.01;
 
-std::string dp_override(double dp) {
-  std::ostringstream set_dp;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  return set_dp.str();
-}
-
 /// The initial height of every moving particle by id, from the scene as built.
 std::map<std::int32_t, double> initial_heights(Scene& scene) {
   std::map<std::int32_t, double> y0;
@@ -39,7 +32,7 @@ std::map<std::int32_t, double> initial_heights(Scene& scene) {
 
 K0Level run_k0_level(const VerifyOptions& options, int level) {
   const double dp = 0.05 / std::pow(2.0, level);
-  const std::string set_dp = dp_override(dp);
+  const std::string set_dp = setting("sph.dp", dp);
   const std::string scene_file = options.scenes_dir + "/k0-column.prm";
   Scene initial(scene_file, {set_dp});
   const std::map<std::int32_t, double> y0 = initial_heights(initial);
@@ -98,7 +91,7 @@ K0Level run_k0_level(const VerifyOptions& options, int level) {
 
 K0LayersLevel run_k0_layers_level(const VerifyOptions& options, int level) {
   const double dp = 0.05 / std::pow(2.0, level);
-  const std::string set_dp = dp_override(dp);
+  const std::string set_dp = setting("sph.dp", dp);
   const std::string scene_file = options.scenes_dir + "/k0-layers.prm";
   Scene initial(scene_file, {set_dp});
   const std::map<std::int32_t, double> y0 = initial_heights(initial);

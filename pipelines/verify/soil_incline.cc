@@ -28,10 +28,6 @@ struct InclineRun {
 
 InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
   const double dp = 0.02 / std::pow(2.0, level);
-  std::ostringstream set_dp, set_delta;
-  set_dp.precision(17);
-  set_dp << "sph.dp=" << dp;
-  set_delta << "sph.soil.wall_friction_angle=" << delta_deg;
   const std::string name = "soil-incline-delta" + std::to_string(int(delta_deg)) + "-level" +
                            std::to_string(level);
   // Mean velocity of the block down the slope at 40 times of the run.
@@ -52,7 +48,7 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
   };
   const CaseRun run =
       run_case(options, options.scenes_dir + "/soil-incline.prm",
-               {set_dp.str(), set_delta.str(), "sph.end_time=0.4"}, name, times, observer);
+               {setting("sph.dp", dp), setting("sph.soil.wall_friction_angle", delta_deg), "sph.end_time=0.4"}, name, times, observer);
   const double g = run.scene->parameters().real("sph.gravity");
   InclineRun out;
   out.delta_deg = delta_deg;

@@ -15,13 +15,6 @@ namespace {
 constexpr double stability_number = 3.83;  ///< H_c gamma / c_u (verification_cases.md)
 constexpr double height = 1.0;             ///< cut height H of vertical-cut.prm [m]
 
-std::string setting(const std::string& key, double value) {
-  std::ostringstream s;
-  s.precision(17);
-  s << key << "=" << value;
-  return s.str();
-}
-
 CutRun run_cut(const VerifyOptions& options, int level, double ratio,
                const std::vector<std::string>& overrides) {
   const double dp = 0.04 / std::pow(2.0, level);
