@@ -28,6 +28,13 @@ class InputError : public std::runtime_error {
   InputError(const std::string& file, const std::string& key, const std::string& message);
 };
 
+/// A run stopped by SIGINT/SIGTERM (core/progress.h) in a stage that cannot checkpoint: the
+/// scene ends with status 128 + signal after writing run.json.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& message) : std::runtime_error(message) {}
+};
+
 /// Numerical failure: blow-up, NaN, negative density; the message holds step, particle and field.
 class NumericalError : public std::runtime_error {
  public:

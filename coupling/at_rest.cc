@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "core/parameters.h"
 #include "sph/sph_stage.h"
@@ -14,10 +15,58 @@ namespace geohazard::coupling {
 nlohmann::ordered_json AtRestResult::record() const {
   return {{"settling time [s]", time},
           {"largest stress drift / |sigma_v| (below 3 dp)", stress_drift},
+          {"median stress drift / |sigma_v| (below 3 dp)", median_drift},
           {"at particle", particle},
           {"its position [m]", {x, y}},
           {"largest speed / sqrt(g H)", speed_ratio},
           {"largest displacement [m]", max_displacement}};
+}
+
+AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleSet& ps, double dp,
+                             double g) {
+  // Depth below the top of each column of width dp, for the particles the criterion keeps.
+  std::map<long, double> top;
+  double bottom = 1e300, highest = -1e300;
+  for (std::size_t p = 0; p < seeded.size(); ++p) {
+    const long col = std::lround(seeded.position[2 * p] / dp - 0.5);
+    const double y = seeded.position[2 * p + 1];
+    top[col] = top.count(col) ? std::max(top[col], y) : y;
+    bottom = std::min(bottom, y);
+    highest = std::max(highest, y);
+  }
+  AtRestResult out;
+  std::vector<double> drifts;
+  const double* x = ps.data(sph::Field::position);
+  const double* v = ps.data(sph::Field::velocity);
+  const double* s = ps.data(sph::Field::stress);
+  const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const std::size_t p = static_cast<std::size_t>(ps.id()[i]);
+    const double x0 = seeded.position[2 * p], y0 = seeded.position[2 * p + 1];
+    out.speed_ratio = std::max(out.speed_ratio, std::hypot(v[2 * i], v[2 * i + 1]) / scale);
+    out.max_displacement = std::max(out.max_displacement, std::hypot(x[2 * i] - x0, x[2 * i + 1] - y0));
+    if (top.at(std::lround(x0 / dp - 0.5)) - y0 < 3 * dp * (1 - 1e-9)) continue;
+    const double sv = std::abs(seeded.stress[6 * p + 1]);
+    if (!(sv > 0)) continue;
+    double own = 0;
+    for (int k = 0; k < 4; ++k) {
+      const double drift = std::abs(s[6 * i + k] - seeded.stress[6 * p + k]) / sv;
+      own = std::max(own, drift);
+      if (drift > out.stress_drift) {
+        out.stress_drift = drift;
+        out.particle = static_cast<long>(p);
+        out.x = x0;
+        out.y = y0;
+      }
+    }
+    drifts.push_back(own);
+  }
+  if (!drifts.empty()) {
+    std::nth_element(drifts.begin(), drifts.begin() + drifts.size() / 2, drifts.end());
+    out.median_drift = drifts[drifts.size() / 2];
+  }
+  return out;
 }
 
 AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles& seeded,
@@ -41,43 +90,9 @@ AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles&
   stage.set_progress(false);
   stage.run(output_dir);
 
-  // Depth below the top of each column of width dp, for the particles the criterion keeps.
-  const double dp = prm.real("sph.dp"), g = prm.real("sph.gravity");
-  std::map<long, double> top;
-  double bottom = 1e300, highest = -1e300;
-  for (std::size_t p = 0; p < seeded.size(); ++p) {
-    const long col = std::lround(seeded.position[2 * p] / dp - 0.5);
-    const double y = seeded.position[2 * p + 1];
-    top[col] = top.count(col) ? std::max(top[col], y) : y;
-    bottom = std::min(bottom, y);
-    highest = std::max(highest, y);
-  }
-  AtRestResult out;
+  AtRestResult out = measure_at_rest(seeded, stage.particles(), prm.real("sph.dp"),
+                                     prm.real("sph.gravity"));
   out.time = time;
-  const auto& ps = stage.particles();
-  const double* x = ps.data(sph::Field::position);
-  const double* v = ps.data(sph::Field::velocity);
-  const double* s = ps.data(sph::Field::stress);
-  const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
-  for (std::size_t i = 0; i < ps.n_active(); ++i) {
-    if (ps.kind()[i] != sph::Kind::fluid) continue;
-    const std::size_t p = static_cast<std::size_t>(ps.id()[i]);
-    const double x0 = seeded.position[2 * p], y0 = seeded.position[2 * p + 1];
-    out.speed_ratio = std::max(out.speed_ratio, std::hypot(v[2 * i], v[2 * i + 1]) / scale);
-    out.max_displacement = std::max(out.max_displacement, std::hypot(x[2 * i] - x0, x[2 * i + 1] - y0));
-    if (top.at(std::lround(x0 / dp - 0.5)) - y0 < 3 * dp * (1 - 1e-9)) continue;
-    const double sv = std::abs(seeded.stress[6 * p + 1]);
-    if (!(sv > 0)) continue;
-    for (int k = 0; k < 4; ++k) {
-      const double drift = std::abs(s[6 * i + k] - seeded.stress[6 * p + k]) / sv;
-      if (drift > out.stress_drift) {
-        out.stress_drift = drift;
-        out.particle = static_cast<long>(p);
-        out.x = x0;
-        out.y = y0;
-      }
-    }
-  }
   return out;
 }
 

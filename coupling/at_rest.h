@@ -11,6 +11,9 @@
 namespace geohazard::core {
 class Parameters;
 }
+namespace geohazard::sph {
+class ParticleSet;
+}
 
 namespace geohazard::coupling {
 
@@ -20,12 +23,18 @@ struct AtRestResult {
   /// initial |sigma_v|, among particles deeper than three spacings below the top of their column
   /// (the kernel is truncated above) [-].
   double stress_drift = 0;
+  double median_drift = 0;    ///< the median of the same per-particle drift [-]
   double speed_ratio = 0;     ///< largest speed at the end over sqrt(g H), H the body's height [-]
   double max_displacement = 0;  ///< [m]
   long particle = -1;           ///< id of the particle with the largest drift
   double x = 0, y = 0;          ///< its initial position [m]
   nlohmann::ordered_json record() const;
 };
+
+/// The measures of AtRestResult (time left 0) of the particles ps (ids = indices of seeded)
+/// against their seeded state, for spacing dp [m] and gravity g [m/s^2].
+AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleSet& ps, double dp,
+                             double g);
 
 /// Runs the mapped particles (the scene's particle file, already written) for time [s] in SPH
 /// with strength_factor 1 and viscous damping C_d [1/s] (0 keeps the scene's), writing its files

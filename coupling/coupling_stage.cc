@@ -1,6 +1,8 @@
 #include "coupling/coupling_stage.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -33,6 +35,11 @@ void CouplingStage::declare_parameters(core::ParameterSchema& s) {
   s.add_real("coupling", "at_rest_limit", 0.02, 0, 10, "-",
              "largest stress drift relative to the local |sigma_v| (below three spacings) that "
              "passes the at-rest check");
+  s.add_real("coupling", "trigger_fos_multiple", 0, 0, 100, "-",
+             "failure trigger from the FEM factor of safety: > 0 divides the strength of the "
+             "runout by this multiple of the FoS (sph.soil.strength_factor = multiple x FoS; "
+             "needs fem.factor_of_safety.enabled and leaves sph.soil.strength_factor at 1); "
+             "e.g. 1.2: the slope 20 % weaker than its limit state; 0: off");
   s.add_bool("coupling", "require_at_rest", false,
              "stop with exit status 3 before the runout when the at-rest check fails");
 }
@@ -45,6 +52,37 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
   const fem_init::FemSettings fem = fem_init::read_settings(prm);
   for (const auto& m : fem.materials) density_[m.name] = m.rho;
   sph_materials_ = prm.list("sph.soil.materials");
+  if (sph_materials_.empty() && moving_.size() > 1)
+    throw core::InputError(scene_file_, "sph.soil.materials",
+                           "several moving materials need one SPH soil material each: list them "
+                           "here (sph.soil.materials = " + prm.text("coupling.moving") + ")");
+  for (const auto& m : fem.materials) {
+    if (std::find(moving_.begin(), moving_.end(), m.name) == moving_.end()) continue;
+    auto& law = laws_[m.name];
+    auto number = [](double v) {  // the shortest of 15 or 17 digits that reads back as v
+      std::ostringstream o;
+      o.precision(15);
+      o << v;
+      if (std::strtod(o.str().c_str(), nullptr) == v) return o.str();
+      o.str("");
+      o.precision(17);
+      o << v;
+      return o.str();
+    };
+    law["density"] = number(m.rho);
+    law["youngs_modulus"] = number(m.E);
+    law["poisson_ratio"] = number(m.nu);
+    if (!m.plastic()) continue;
+    const bool dp = m.model == fem_init::ConstitutiveModel::drucker_prager;
+    law["model"] = dp ? "drucker_prager" : "mohr_coulomb";
+    law["cohesion"] = number(m.strength.c0);
+    law["friction_angle"] = number(m.strength.phi0 * 180.0 / M_PI);
+    law["dilation_angle"] = number(m.strength.psi * 180.0 / M_PI);
+    if (dp) {
+      law["dp_match"] = prm.text("fem.plasticity.dp_match");
+      law["tension_cutoff"] = number(m.strength.tension_cutoff);
+    }
+  }
   rigid_ = prm.list("coupling.rigid");
   for (const auto& name : rigid_) {
     if (!density_.count(name))
@@ -63,6 +101,15 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
       throw core::InputError(scene_file_, "coupling.moving",
                              "moving material '" + name + "' is not in sph.soil.materials");
   }
+  fos_multiple_ = prm.real("coupling.trigger_fos_multiple");
+  if (fos_multiple_ > 0 && !fem.factor_of_safety.enabled)
+    throw core::InputError(scene_file_, "coupling.trigger_fos_multiple",
+                           "the trigger from the factor of safety needs the strength reduction "
+                           "of the fem stage: set fem.factor_of_safety.enabled = true");
+  if (fos_multiple_ > 0 && prm.real("sph.soil.strength_factor") != 1)
+    throw core::InputError(scene_file_, "sph.soil.strength_factor",
+                           "coupling.trigger_fos_multiple sets the strength factor from the "
+                           "factor of safety: leave this key at 1");
   if (prm.integer("sph.dimension") != 2)
     throw core::InputError(scene_file_, "sph.dimension", "the coupling stage maps 2D states");
   dp_ = prm.real("sph.dp");
@@ -70,6 +117,49 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
   if (tank.size() != 1 || tank.front().size() != 4)
     throw core::InputError(scene_file_, "geometry.tank", "one 2D box x0,y0,x1,y1 expected");
   origin_ = {tank.front()[0], tank.front()[1]};
+}
+
+namespace {
+/// Two key values are the same setting: equal numbers (to round-off) or equal texts.
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char* end_a = nullptr;
+  char* end_b = nullptr;
+  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+  if (end_a == a.c_str() || *end_a != '\0' || end_b == b.c_str() || *end_b != '\0') return false;
+  return std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
+}
+}  // namespace
+
+std::vector<std::string> CouplingStage::carry_laws(core::Parameters& prm,
+                                                   const core::ParameterSchema& schema) const {
+  std::vector<std::string> log;
+  for (const auto& name : moving_) {
+    const std::string sec = sph_materials_.empty() ? "sph.soil" : "sph.soil." + name;
+    std::ostringstream line;
+    line << "coupling: the SPH law of '" << name << "' (" << sec << ") is fem.materials':";
+    for (const auto& [key, value] : laws_.at(name)) {
+      const std::string path = sec + "." + key;
+      const std::string& given = prm.text(path);
+      std::string fallback;
+      for (const auto& e : schema.entries())
+        if (e.section == "sph.soil" && e.key == key) fallback = e.default_value;
+      if (!same_value(given, value) && !same_value(given, fallback))
+        throw core::InputError(scene_file_, path,
+                               "is " + given + ", but fem.materials gives '" + name + "' " + key +
+                                   " = " + value +
+                                   ": with the coupling stage a moving material keeps its FEM "
+                                   "law; remove the key (the failure trigger is "
+                                   "sph.soil.strength_factor)");
+      prm.set(path, value);
+      line << ' ' << key << " = " << value;
+    }
+    if (!laws_.at(name).count("model"))
+      line << "; its FEM law is elastic, so the strength is " << sec << "'s ("
+           << prm.text(sec + ".model") << ")";
+    log.push_back(line.str());
+  }
+  return log;
 }
 
 std::string CouplingStage::wall_lines() const {
@@ -104,6 +194,31 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     options.density[id] = density_.at(moving_[k]);
   }
   particles_ = seed_particles(state, options);
+  nlohmann::ordered_json trigger;
+  if (fos_multiple_ > 0) {
+    if (!state.has_factor_of_safety())
+      throw core::InputError(state_file, "strength_reduction/bracket",
+                             "coupling.trigger_fos_multiple needs the factor of safety, which "
+                             "this state file does not hold");
+    const bool bracketed = state.fos_stable > 0 && state.fos_failed > 0;
+    const double fos = bracketed ? state.factor_of_safety()
+                                 : (state.fos_stable > 0 ? state.fos_stable : state.fos_failed);
+    strength_factor_ = fos_multiple_ * fos;
+    std::ostringstream m;
+    m << "coupling: the runout starts with the strength divided by " << strength_factor_ << " = "
+      << fos_multiple_ << " x the factor of safety " << fos;
+    if (!bracketed)
+      m << (state.fos_stable > 0 ? " (a lower bound: stable up to fem.factor_of_safety.max_factor)"
+                                 : " (an upper bound: the slope fails at the smallest factor)");
+    if (bracketed)
+      core::Log::info(m.str());
+    else
+      core::Log::warning(m.str());
+    trigger = {{"factor of safety", fos},
+               {"bracketed", bracketed},
+               {"multiple", fos_multiple_},
+               {"sph.soil.strength_factor", strength_factor_}};
+  }
   std::vector<int> rigid_ids;
   for (const auto& name : rigid_) {
     for (const auto& [i, n] : state.material_names)
@@ -160,6 +275,7 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     core::write_file_atomically(output_dir + "/coupling/ground.csv", csv.str());
   }
   record["ground lines"] = ground_.size();
+  if (!trigger.empty()) record["trigger"] = trigger;
   std::vector<core::PointField> fields = {
       {"stress [Pa]", 6, particles_.stress.data(), nullptr},
       {"mass [kg]", 1, particles_.mass.data(), nullptr},

@@ -29,6 +29,19 @@ class CouplingStage {
   /// or key when a moving material is missing from the state or holds no lattice point.
   nlohmann::ordered_json run(const std::string& output_dir);
 
+  /// Carries the law of each moving material from fem.materials into its SPH soil material
+  /// (sph.soil.NAME, or sph.soil with one material): density, Young's modulus, Poisson's ratio
+  /// and, for a plastic FEM law, the model, c', phi', psi (and the Drucker-Prager match and
+  /// tension cut-off). The keys only SPH has (softening, residual strength, wall friction,
+  /// artificial stress) stay the scene's. A carried key the scene sets to another value than
+  /// its default is an InputError naming it. Returns one log line per material.
+  std::vector<std::string> carry_laws(core::Parameters& prm,
+                                      const core::ParameterSchema& schema) const;
+
+  /// The strength factor of the runout that the last run() set from the FEM factor of safety
+  /// (coupling.trigger_fos_multiple), 0 when the scene gives its own.
+  double trigger_strength_factor() const { return strength_factor_; }
+
   /// The particle file run() writes under output_dir.
   static std::string particle_file(const std::string& output_dir);
   /// The particles of the last run().
@@ -42,8 +55,11 @@ class CouplingStage {
   std::vector<std::string> moving_;        ///< FEM material names of the moving body
   std::vector<std::string> rigid_;         ///< FEM material names of the rigid ground
   std::map<std::string, double> density_;  ///< FEM bulk density by material name [kg/m3]
+  std::map<std::string, std::map<std::string, std::string>> laws_;  ///< carried SPH keys by name
   std::vector<std::string> sph_materials_; ///< sph.soil.materials (empty: one material)
   double dp_;
+  double fos_multiple_ = 0;     ///< coupling.trigger_fos_multiple [-]
+  double strength_factor_ = 0;  ///< set by run() from the factor of safety [-]
   std::array<double, 2> origin_;
   SeededParticles particles_;
   std::vector<std::vector<double>> ground_;  ///< polylines x0, y0, x1, y1, ... [m]

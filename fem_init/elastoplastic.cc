@@ -12,7 +12,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 
 namespace geohazard::fem_init {
 
@@ -192,6 +194,9 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
   }
   const double target = settings_.plasticity.tolerance * load * load_norm_;
   for (int it = 0; it < settings_.plasticity.max_iterations; ++it) {
+    if (Utilities::MPI::max(core::interrupt_requested() ? 1 : 0, comm_) > 0)
+      throw core::Interrupted("fem: interrupted in the elasto-plastic loading at load fraction " +
+                              std::to_string(load));
     if (!std::isfinite(r)) return false;
     if (r <= target) return true;
     delta_ = 0;
@@ -203,14 +208,15 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
       return false;  // a singular tangent: the body has become a mechanism
     }
     constraints_.distribute(delta_);
-    // Backtracking: halve the step while the residual grows (at most three times).
+    // Backtracking: halve the step while the residual grows (at most three times). The steps
+    // tried need the residual only; the tangent is assembled once, at the step taken.
     const TrilinosWrappers::MPI::Vector start = du_owned_;
     double step = 1;
     for (int ls = 0;; ++ls) {
       du_owned_ = start;
       du_owned_.add(step, delta_);
       du_ = du_owned_;
-      const double r_new = assemble(load, true);
+      const double r_new = assemble(load, false);
       ++iterations;
       if (r_new < r || ls == 3) {
         r = r_new;
@@ -218,6 +224,7 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
       }
       step *= 0.5;
     }
+    if (std::isfinite(r) && r > target) assemble(load, true);
     if (core::Log::level() == core::Log::Level::verbose) {
       std::ostringstream m;
       m << "  load " << load << " iteration " << it << ": residual / load " << r / (load * load_norm_)
@@ -228,7 +235,7 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
   return std::isfinite(r) && r <= target;
 }
 
-LoadingResult ElastoPlasticLoading::load(double strength_factor) {
+LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stiffness_ratio) {
   build_laws(strength_factor);
   const std::size_t n = dof_.get_triangulation().n_active_cells() * quadrature_.size();
   states_.assign(n, materials::PlasticState{});
@@ -262,6 +269,13 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor) {
       const double compliance = du_owned_.l2_norm() / last_d_lambda;
       if (result.increments == 1) first_compliance = compliance;
       result.stiffness_ratio = compliance > 0 ? first_compliance / compliance : 1.0;
+      if (result.stiffness_ratio < min_stiffness_ratio) {
+        std::ostringstream s;
+        s << "the displacement jumps at load fraction " << lambda << " (stiffness ratio "
+          << result.stiffness_ratio << " < " << min_stiffness_ratio << ")";
+        result.failure = s.str();
+        break;
+      }
       d_lambda = std::min(initial, 2 * d_lambda);
       continue;
     }

@@ -57,8 +57,10 @@ class ElastoPlasticLoading {
   ~ElastoPlasticLoading();
 
   /// Gravity loading from the stress-free state with c' and tan(phi') of every plastic material
-  /// divided by strength_factor (1: the strength of the scene).
-  LoadingResult load(double strength_factor);
+  /// divided by strength_factor (1: the strength of the scene). With min_stiffness_ratio > 0
+  /// the loading stops at the first converged increment whose stiffness ratio S_p falls below
+  /// it (a mechanism: strength reduction needs no more of it), with the reason in failure.
+  LoadingResult load(double strength_factor, double min_stiffness_ratio = 0);
 
   /// State at the quadrature points after the last converged increment (locally owned cells).
   const std::vector<materials::PlasticState>& states() const { return states_; }

@@ -116,7 +116,7 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
 
 void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
                  const std::map<unsigned, std::string>& material_names,
-                 const FemSettings& settings) {
+                 const FemSettings& settings, const FactorOfSafety* factor_of_safety) {
   const auto& dof = geostatic.dof_handler();
   const auto& tria = dof.get_triangulation();
   const Quadrature<2>& quadrature = geostatic.quadrature();
@@ -211,6 +211,9 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
   out.write("quadrature/pore_pressure", pressure);
   if (seepage) out.write("quadrature/saturation", sat);
   if (plastic) out.write("quadrature/plastic_strain", strain);
+  if (factor_of_safety)
+    out.write("strength_reduction/bracket",
+              std::vector<double>{factor_of_safety->stable_factor, factor_of_safety->failed_factor});
   out.close();
 }
 

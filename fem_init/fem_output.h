@@ -21,9 +21,10 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
 
 /// Writes the state the coupling stage reads, directory/fem_state.h5 (format in
 /// fem_init/fem_state.h), gathered on rank 0 with the cells in an order that does not depend on
-/// the partition. material_names: physical surface name of each material id.
+/// the partition. material_names: physical surface name of each material id; factor_of_safety:
+/// the strength reduction's result, or nullptr when the scene computed none.
 void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
                  const std::map<unsigned, std::string>& material_names,
-                 const FemSettings& settings);
+                 const FemSettings& settings, const FactorOfSafety* factor_of_safety);
 
 }  // namespace geohazard::fem_init

@@ -193,7 +193,8 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   write_fields(dir, *m.geostatic, m.seepage.get());
   std::map<unsigned, std::string> material_names;
   for (const auto& [id, mat] : m.materials) material_names[id] = mat.name;
-  write_state(dir, *m.geostatic, m.seepage.get(), material_names, m.settings);
+  write_state(dir, *m.geostatic, m.seepage.get(), material_names, m.settings,
+              m.settings.factor_of_safety.enabled ? &fos : nullptr);
   if (m.settings.factor_of_safety.enabled && mpi_rank() == 0) {
     std::ostringstream csv;
     csv << "factor,stable,converged,load_fraction,increments,newton_iterations,step_cuts,"

@@ -14,6 +14,9 @@
 ///   quadrature/pore_pressure double [n*m]    chi p [Pa], compression positive, suction negative
 ///   quadrature/saturation   double [n*m]     degree of saturation [-] (steady seepage)
 ///   quadrature/plastic_strain double [n*m]   equivalent plastic strain [-] (elasto-plastic)
+///   strength_reduction/bracket double [2]    largest stable and smallest failed F of the
+///                                            strength reduction [-] (0: none found); only when
+///                                            fem.factor_of_safety.enabled
 /// Root attributes: "format" = "geohazard-fem-state-1", "cells", "points per cell", "gravity"
 /// [m/s^2], "water density" [kg/m^3], "material names" ("id:name;id:name").
 
@@ -32,6 +35,11 @@ struct FemState {
   std::vector<std::int32_t> material_id;
   std::vector<double> vertices, displacement, head;
   std::vector<double> xy, weight, stress_eff, pore_pressure, saturation, plastic_strain;
+  /// Strength reduction: largest stable and smallest failed factor, both 0 without one.
+  double fos_stable = 0, fos_failed = 0;
+  bool has_factor_of_safety() const { return fos_stable > 0 || fos_failed > 0; }
+  /// The factor of safety, the middle of the bracket (needs both ends).
+  double factor_of_safety() const { return 0.5 * (fos_stable + fos_failed); }
 };
 
 /// Reads and checks a state file; throws core::InputError naming the file and the dataset for a

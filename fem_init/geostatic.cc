@@ -145,7 +145,7 @@ FactorOfSafety Geostatic::factor_of_safety() {
   std::vector<std::array<double, 4>> stress;
   double best = 0;
   auto trial = [&](double factor) {
-    const LoadingResult r = loading.load(factor);
+    const LoadingResult r = loading.load(factor, settings_.factor_of_safety.min_stiffness_ratio);
     StrengthReductionTrial t;
     t.converged = r.converged;
     t.load_fraction = r.load_fraction;

@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 
 namespace geohazard::fem_init {
 
@@ -441,6 +442,8 @@ void Seepage::solve() {
 }
 
 void Seepage::solve_linear(TrilinosWrappers::MPI::Vector& x, bool symmetric) {
+  if (Utilities::MPI::max(core::interrupt_requested() ? 1 : 0, comm_) > 0)
+    throw core::Interrupted("fem: interrupted in the seepage iterations");
   x.reinit(owned_, comm_);
   const SeepageSolver choice = settings_.seepage.solver;
   const bool direct =

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "materials/return_mapping.h"
@@ -20,6 +21,33 @@ Vec3 plane_normal(int i, int j, double sa)
   n(j) = -(1.0 - sa);
   return n;
 }
+
+/// Principal values of a symmetric tensor in ascending order and, with vectors != nullptr,
+/// the unit eigenvectors as columns in the same order. A plane-strain state (t_xz = t_yz = 0,
+/// every 2D caller) is decomposed in closed form: the in-plane pair from the 2x2 block, t_zz
+/// as the third. Otherwise Eigen's symmetric QR solver.
+Vec3 principal(const Tensor2& t, Eigen::Matrix3d* vectors)
+{
+  if (t(0, 2) != 0.0 || t(1, 2) != 0.0 || t(2, 0) != 0.0 || t(2, 1) != 0.0) {
+    Eigen::SelfAdjointEigenSolver<Tensor2> es(
+        t, vectors ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+    if (vectors) *vectors = es.eigenvectors();
+    return es.eigenvalues();
+  }
+  const double b = 0.5 * (t(0, 1) + t(1, 0));
+  const double m = 0.5 * (t(0, 0) + t(1, 1)), h = 0.5 * (t(0, 0) - t(1, 1));
+  const double r = std::hypot(h, b);
+  // Sorted: three values, each with its direction (in-plane major, in-plane minor, z).
+  std::array<std::pair<double, int>, 3> v = {{{m + r, 0}, {m - r, 1}, {t(2, 2), 2}}};
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
+  if (vectors) {
+    const double theta = 0.5 * std::atan2(b, h);  // direction of the in-plane major value
+    const double c = std::cos(theta), s = std::sin(theta);
+    const Vec3 dir[3] = {Vec3(c, s, 0.0), Vec3(-s, c, 0.0), Vec3(0.0, 0.0, 1.0)};
+    for (int k = 0; k < 3; ++k) vectors->col(k) = dir[v[k].second];
+  }
+  return Vec3(v[0].first, v[1].first, v[2].first);
+}
 } // namespace
 
 MohrCoulomb::MohrCoulomb(const Elasticity& elasticity, const Strength& strength)
@@ -29,8 +57,7 @@ MohrCoulomb::MohrCoulomb(const Elasticity& elasticity, const Strength& strength)
 
 double MohrCoulomb::yield_function(const Tensor2& sigma, double eps_p) const
 {
-  Eigen::SelfAdjointEigenSolver<Tensor2> es(sigma, Eigen::EigenvaluesOnly);
-  const Vec3 l = es.eigenvalues();  // ascending: sigma_3, sigma_2, sigma_1
+  const Vec3 l = principal(sigma, nullptr);  // ascending: sigma_3, sigma_2, sigma_1
   const double phi = std::atan(st_.tan_friction(eps_p));
   return (l(2) - l(0)) + (l(2) + l(0)) * std::sin(phi) - 2.0 * st_.cohesion(eps_p) * std::cos(phi);
 }
@@ -41,16 +68,22 @@ Regime MohrCoulomb::frozen_return(const Tensor2& trial, double eps_p, Tensor2& s
   const double sphi = std::sin(phi), cphi = std::cos(phi);
   const double spsi = std::sin(std::min(st_.psi, phi));
   const double c = st_.cohesion(eps_p);
-  Eigen::SelfAdjointEigenSolver<Tensor2> es(trial);
-  const Eigen::Matrix3d V = es.eigenvectors();
-  const Vec3 l = es.eigenvalues();
+  const double strength = 2.0 * c * cphi;
+  // The elastic test needs the principal values only; the directions only a return.
+  Vec3 l = principal(trial, nullptr);
+  if ((l(2) - l(0)) + (l(2) + l(0)) * sphi - strength <=
+      1e-14 * (std::abs(l(2)) + std::abs(l(0)) + strength)) {
+    stress = trial;
+    return Regime::elastic;
+  }
+  Eigen::Matrix3d V;
+  l = principal(trial, &V);
   // Principal trial stresses in the order sigma_1 >= sigma_2 >= sigma_3.
   const Vec3 st(l(2), l(1), l(0));
   const double K = el_.bulk_modulus(), G = el_.shear_modulus();
   auto D = [&](const Vec3& n) {  // isotropic elasticity in principal axes
     return ((K - 2.0 * G / 3.0) * n.sum()) * Vec3::Ones() + 2.0 * G * n;
   };
-  const double strength = 2.0 * c * cphi;
   auto f = [&](const Vec3& s, int i, int j) {
     return plane_normal(i, j, sphi).dot(s) - strength;
   };
@@ -61,10 +94,6 @@ Regime MohrCoulomb::frozen_return(const Tensor2& trial, double eps_p, Tensor2& s
   };
 
   const double f13 = f(st, 0, 2);
-  if (f13 <= 1e-14 * scale) {
-    stress = trial;
-    return Regime::elastic;
-  }
   // Main plane.
   const Vec3 a13 = plane_normal(0, 2, sphi), Dn13 = D(plane_normal(0, 2, spsi));
   const Vec3 s_main = st - (f13 / a13.dot(Dn13)) * Dn13;

@@ -75,6 +75,7 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
       throw core::InputError(file, "sph.soil.initial_stress",
                              "with the coupling stage the soil starts from the mapped stress: set "
                              "sph.modules = soil and sph.soil.initial_stress = file");
+    carried_laws_ = coupling_->carry_laws(prm_, scene_schema());
   } else if (has("sph")) {
     sph_ = std::make_unique<sph::SphStage>(prm_);
   }
@@ -175,7 +176,8 @@ int Scene::check_at_rest(const std::string& dir, nlohmann::ordered_json& record)
   m << "coupling: after " << time << " s at rest the stress drifted by " << 100 * r.stress_drift
     << " % of the local vertical stress (limit " << 100 * limit << " %) at particle "
     << r.particle << " (" << r.x << ", " << r.y << " m); largest speed " << r.speed_ratio
-    << " sqrt(g H), largest displacement " << r.max_displacement << " m";
+    << " sqrt(g H), largest displacement " << r.max_displacement << " m; median drift "
+    << 100 * r.median_drift << " %";
   if (passed) {
     core::Log::info(m.str());
     return core::exit_ok;
@@ -227,18 +229,30 @@ int Scene::run(const RunOptions& options) {
       manifest["stages"]["fem"] = {{"status", "numerical failure"}, {"diagnostic", e.what()}};
       status = core::exit_numerical;
       core::Log::warning(e.what());
+    } catch (const core::Interrupted& e) {
+      manifest["stages"]["fem"] = {{"status", "interrupted"}, {"diagnostic", e.what()}};
+      status = 128 + core::interrupt_signal();
+      core::Log::warning(e.what());
     }
   }
   if (coupling_ && status == core::exit_ok) {
+    for (const auto& line : carried_laws_) core::Log::info(line);
     manifest["stages"]["coupling"] = coupling_->run(dir);
     if (sph_after_coupling_) {
       prm_.set("geometry.particle_file", coupling::CouplingStage::particle_file(dir));
+      if (coupling_->trigger_strength_factor() > 0) {
+        std::ostringstream f;
+        f.precision(17);
+        f << coupling_->trigger_strength_factor();
+        prm_.set("sph.soil.strength_factor", f.str());
+      }
       const std::string ground = coupling_->wall_lines();
       if (!ground.empty()) {
         const std::string& given = prm_.text("geometry.wall_lines");
         prm_.set("geometry.wall_lines", given.empty() ? ground : given + "; " + ground);
       }
       status = check_at_rest(dir, manifest["stages"]["coupling"]);
+      if (core::interrupt_requested()) status = 128 + core::interrupt_signal();
     }
   }
   if (sph_after_coupling_ && status == core::exit_ok) sph_ = std::make_unique<sph::SphStage>(prm_);

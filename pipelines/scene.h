@@ -69,6 +69,7 @@ class Scene {
   std::unique_ptr<fem_init::FemStage> fem_;
   std::unique_ptr<coupling::CouplingStage> coupling_;
   bool sph_after_coupling_ = false;  ///< the scene has an sph stage built from the coupling
+  std::vector<std::string> carried_laws_;  ///< log lines: the FEM laws the SPH materials took
 };
 
 }  // namespace geohazard::pipelines

@@ -60,6 +60,13 @@ std::vector<std::pair<std::string, std::string>> material_sections(const core::P
   return out;
 }
 
+SoilLaw::Model read_model(const core::Parameters& prm, const std::string& sec) {
+  const std::string m = prm.text(sec + ".model");
+  return m == "elastic"        ? SoilLaw::Model::elastic
+         : m == "mohr_coulomb" ? SoilLaw::Model::mohr_coulomb
+                               : SoilLaw::Model::drucker_prager;
+}
+
 SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                            const std::string& sec) {
   const std::string& file = prm.source_file();
@@ -78,15 +85,14 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
   SoilMaterial m{name,
                  sec,
                  rho0,
-                 SoilLaw(prm.text(sec + ".model") == "elastic" ? SoilLaw::Model::elastic
-                                                               : SoilLaw::Model::drucker_prager,
+                 SoilLaw(read_model(prm, sec),
                          materials::Elasticity{prm.real(sec + ".youngs_modulus"),
                                                prm.real(sec + ".poisson_ratio")},
                          st, read_match(prm, sec)),
                  prm.real(sec + ".k0"),
                  std::tan(prm.real(sec + ".wall_friction_angle") * degree),
                  0};
-  if (m.law.model() == SoilLaw::Model::drucker_prager) {
+  if (m.law.model() != SoilLaw::Model::elastic) {
     if (st.psi > st.phi0 + 1e-12)
       throw core::InputError(file, sec + ".dilation_angle",
                              "must not exceed the friction angle phi'_0");
@@ -95,12 +101,16 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                              "residual strength (c'_r, phi'_r) must not exceed the peak (c'_0, "
                              "phi'_0)");
   }
+  if (m.law.model() == SoilLaw::Model::mohr_coulomb && st.tension_cutoff >= 0)
+    throw core::InputError(file, sec + ".tension_cutoff",
+                           "the Mohr-Coulomb law has no separate cut-off: its tensile limit is the "
+                           "apex c' cot(phi'); leave the key at -1 or use model = drucker_prager");
   m.c_p = m.law.elasticity().p_wave_speed(rho0);
   if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
   return m;
 }
 
-[[maybe_unused]] const char* match_name(materials::DruckerPragerMatch m) {
+const char* match_name(materials::DruckerPragerMatch m) {
   switch (m) {
     case materials::DruckerPragerMatch::outer:
       return "outer";
@@ -115,20 +125,41 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
 SoilLaw::SoilLaw(Model model, const materials::Elasticity& elasticity,
                  const materials::Strength& strength, materials::DruckerPragerMatch match)
     : model_(model), elasticity_(elasticity) {
-#ifndef GEOHAZARD_SOIL_NO_DP
   if (model == Model::drucker_prager) dp_.emplace(elasticity, strength, match);
-#else
-  (void)strength, (void)match;
-#endif
+  if (model == Model::mohr_coulomb) mc_.emplace(elasticity, strength);
+}
+
+double SoilLaw::yield_function(const materials::Tensor2& sigma, double eps_p) const {
+  if (dp_) return dp_->yield_function(sigma, eps_p);
+  if (mc_) return mc_->yield_function(sigma, eps_p);
+  return -1;
+}
+
+double SoilLaw::yield_scale(const materials::Tensor2& sigma) const {
+  const double c = dp_ ? dp_->k_c(0) : mc_ ? mc_->strength().c0 : 0.0;
+  return std::abs(materials::trace(sigma)) + std::sqrt(materials::j2(sigma)) + c;
+}
+
+const char* SoilLaw::name(Model model) {
+  switch (model) {
+    case Model::elastic:
+      return "elastic";
+    case Model::mohr_coulomb:
+      return "mohr_coulomb";
+    default:
+      return "drucker_prager";
+  }
 }
 
 void SoilModule::declare_parameters(core::ParameterSchema& s) {
   s.add_real(section, "density", 2000, 1, 1e5, "kg/m3", "initial density rho_0 of the soil");
   s.add_real(section, "youngs_modulus", 1e7, 1, 1e12, "Pa", "Young's modulus E");
   s.add_real(section, "poisson_ratio", 0.3, 0, 0.499, "-", "Poisson's ratio nu");
-  s.add_selection(section, "model", "drucker_prager", "elastic|drucker_prager",
-                  "constitutive law: linear elastic, or Drucker-Prager elasto-plastic "
-                  "(materials/drucker_prager.h)");
+  s.add_selection(section, "model", "drucker_prager", "elastic|drucker_prager|mohr_coulomb",
+                  "constitutive law: linear elastic, Drucker-Prager elasto-plastic "
+                  "(materials/drucker_prager.h, matched by dp_match), or Mohr-Coulomb "
+                  "elasto-plastic (materials/mohr_coulomb.h, the FEM stage's law; no "
+                  "tension_cutoff: its apex is the tensile limit)");
   s.add_real(section, "cohesion", 0, 0, 1e9, "Pa", "peak cohesion intercept c'_0");
   s.add_real(section, "friction_angle", 30, 0, 70, "deg", "peak friction angle phi'_0");
   s.add_real(section, "dilation_angle", 0, 0, 70, "deg",
@@ -318,25 +349,27 @@ void SoilModule::set_k0_stress(ParticleSet& ps) const {
   }
 }
 
-void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) const {
-#ifndef GEOHAZARD_SOIL_NO_DP
+void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) {
   if (initial_stress_ == InitialStress::zero) return;
   // A K0 below the active ratio (or a file state beyond the cone) is not an equilibrium the soil
   // can hold: every such particle is returned to the cone in the first step, a sudden loss of
   // stress that the scene did not ask for.
   const double* s = ps.data(Field::stress);
   std::vector<std::size_t> outside(materials_.size(), 0), count(materials_.size(), 0);
+  std::vector<double> largest(materials_.size(), 0.0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind()[i] != Kind::fluid) continue;
     const int k = ps.material()[i];
     ++count[k];
-    if (materials_[k].law.model() != SoilLaw::Model::drucker_prager) continue;
-    const auto& dp = materials_[k].law.drucker_prager();
+    const SoilLaw& law = materials_[k].law;
+    if (law.model() == SoilLaw::Model::elastic) continue;
     const double* si = s + 6 * i;
     materials::Tensor2 t;
     t << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
-    const double scale = std::abs(materials::trace(t)) + std::sqrt(materials::j2(t)) + dp.k_c(0);
-    if (dp.yield_function(t, 0.0) > 1e-9 * scale) ++outside[k];
+    const double f = law.yield_function(t, 0.0) / law.yield_scale(t);
+    if (f > 1e-9) ++outside[k];
+    largest[k] = std::max(largest[k], f);
+    initial_yield_excess_ = std::max(initial_yield_excess_, f);
   }
   for (std::size_t k = 0; k < materials_.size(); ++k) {
     if (outside[k] == 0) continue;
@@ -345,14 +378,27 @@ void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) const {
               ? materials_[k].section + ".k0 = " + std::to_string(materials_[k].k0)
               : std::string("sph.soil.initial_stress_file"))
       << ": the initial stress of " << outside[k] << " of " << count[k] << " particles of "
-      << "material '" << materials_[k].name
-      << "' lies outside the Drucker-Prager yield surface; they yield in the first step (for "
-         "c = 0 a K0 below the active ratio (1 - sin phi) / (1 + sin phi) does this)";
-    core::Log::warning(m.str());
+      << "material '" << materials_[k].name << "' lies outside the yield surface ("
+      << SoilLaw::name(materials_[k].law.model());
+    if (strength_factor_ != 1) m << ", strength divided by sph.soil.strength_factor = " << strength_factor_;
+    m << "), by at most " << largest[k]
+      << " of the stress scale |tr sigma| + sqrt(J2) + c; they yield in the first step";
+    if (strength_factor_ != 1)
+      m << " (the trigger of the scene)";
+    else if (initial_stress_ == InitialStress::k0)
+      m << " (for c = 0 a K0 below the active ratio (1 - sin phi) / (1 + sin phi) does this)";
+    else
+      m << " (a mapped FEM state on its own yield surface overshoots it by the interpolation: "
+           "about 1e-3 on a fine mesh, a few 1e-2 on a coarse one; more is a state the law "
+           "cannot hold)";
+    // Expected, so not a warning: the trigger, or a mapped state within 5 % of the surface.
+    const bool expected = strength_factor_ != 1 ||
+                          (initial_stress_ == InitialStress::file && largest[k] <= 5e-2);
+    if (expected)
+      core::Log::info(m.str());
+    else
+      core::Log::warning(m.str());
   }
-#else
-  (void)ps;
-#endif
 }
 
 void SoilModule::read_initial_stress(ParticleSet& ps) const {
@@ -452,14 +498,11 @@ namespace {
 nlohmann::json material_report(const SoilMaterial& m) {
   const auto& el = m.law.elasticity();
   nlohmann::json law = {
-      {"model", m.law.model() == SoilLaw::Model::elastic ? "elastic" : "drucker_prager"},
+      {"model", SoilLaw::name(m.law.model())},
       {"youngs_modulus [Pa]", el.E},
       {"poisson_ratio", el.nu}};
-#ifndef GEOHAZARD_SOIL_NO_DP
-  if (m.law.model() == SoilLaw::Model::drucker_prager) {
-    const auto& dp = m.law.drucker_prager();
-    const auto& st = dp.strength();
-    law["dp_match"] = match_name(dp.match());
+  if (m.law.model() != SoilLaw::Model::elastic) {
+    const auto& st = m.law.strength();
     law["cohesion c'_0 [Pa]"] = st.c0;
     law["friction_angle phi'_0 [deg]"] = st.phi0 / degree;
     law["dilation_angle psi [deg]"] = st.psi / degree;
@@ -469,11 +512,14 @@ nlohmann::json material_report(const SoilMaterial& m) {
                        : st.softening == materials::SofteningLaw::exponential ? "exponential"
                                                                               : "none";
     law["softening_strain"] = st.eps_r;
-    law["tension_cutoff [Pa]"] = st.tension_cutoff;
+  }
+  if (m.law.model() == SoilLaw::Model::drucker_prager) {
+    const auto& dp = m.law.drucker_prager();
+    law["dp_match"] = match_name(dp.match());
+    law["tension_cutoff [Pa]"] = dp.strength().tension_cutoff;
     law["alpha_phi"] = dp.alpha_phi(0);
     law["k_c [Pa]"] = dp.k_c(0);
   }
-#endif
   return {{"name", m.name},
           {"density [kg/m3]", m.rho0},
           {"law", law},
@@ -509,6 +555,9 @@ nlohmann::json SoilModule::report() const {
               {"local_damping xi_l", xi_l_},
               {"viscous_damping C_d [1/s]", c_d_},
               {"most plastic updates in one step", plastic_updates_}});
+  if (initial_yield_excess_ > -1e300)
+    out["initial stress: largest yield function f / (|tr sigma| + sqrt(J2) + c)"] =
+        initial_yield_excess_;
   return out;
 }
 

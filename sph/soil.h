@@ -99,7 +99,7 @@ class SoilModule : public Module {
   /// K0 of the particle's material (stacked layers of different densities, sloping surfaces).
   void set_k0_stress(ParticleSet& particles) const;
   /// Logs a warning naming the key when the initial stress lies outside the yield surface.
-  void warn_inadmissible_initial_stress(const ParticleSet& particles) const;
+  void warn_inadmissible_initial_stress(const ParticleSet& particles);
 
   Environment env_;
   std::string source_file_;
@@ -121,6 +121,9 @@ class SoilModule : public Module {
   double mu_max_ = 0;            ///< max |mu_ij| of the last interaction [m/s]
   bool geometry_fresh_ = false;  ///< L_i and the wall normals belong to the current positions
   long plastic_updates_ = 0;
+  /// Largest f / (|tr sigma| + sqrt(J2) + c) of the initial stress over the plastic materials
+  /// (> 0: outside the yield surface) [-].
+  double initial_yield_excess_ = -1e300;
   /// 1 where R_i != 0: the pair term f_ij^eta (R_i + R_j) is evaluated only where one of the
   /// two is non-zero (with c = 0 the principal stresses are rarely tensile, so this skips the
   /// kernel value and the power of almost every pair).

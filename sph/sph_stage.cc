@@ -56,6 +56,10 @@ void SphStage::declare_parameters(core::ParameterSchema& s) {
   s.add_real("sph", "gravity", 9.81, 0, 1e3, "m/s2",
              "gravitational acceleration g, acting along minus the vertical (last) axis");
   s.add_integer("sph", "max_steps", 0, 0, 2000000000, "stop after this many steps; 0: no limit");
+  s.add_real("sph", "stop_kinetic_fraction", 0, 0, 1, "-",
+             "the run ends (status 'at rest') when the kinetic energy of a summary row "
+             "(output.summary_interval) falls below this fraction of the largest one so far, "
+             "e.g. 0.01 for a runout that has come to rest; 0: run to end_time");
   s.add_integer("sph", "min_particles_per_thread", 2000, 1, 100000000,
                 "use no more threads than particles / this (small scenes run faster on fewer)");
   s.add_real("sph", "dt_collapse_ratio", 1e-3, 0, 1, "-",
@@ -105,6 +109,7 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
   if (!(cfl_ > 0)) throw core::InputError(file, "sph.cfl", "must be larger than 0 (got 0)");
   if (!(end_time_ > 0)) throw core::InputError(file, "sph.end_time", "must be larger than 0");
   max_steps_ = prm.integer("sph.max_steps");
+  stop_kinetic_fraction_ = prm.real("sph.stop_kinetic_fraction");
   dt_collapse_ratio_ = prm.real("sph.dt_collapse_ratio");
   min_per_thread_ = prm.integer("sph.min_particles_per_thread");
 
@@ -371,6 +376,7 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
   if (restart) {
     summary_.resume(loop_.time);
     probes_->resume(loop_.time);
+    for (const auto& row : summary_.rows()) peak_kinetic_ = std::max(peak_kinetic_, row[3]);
   }
 }
 
@@ -607,8 +613,22 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
       warnings_.push_back(m.str());
       dt_warned_ = true;
     }
+    const std::size_t rows = summary_.n_rows();
     write_outputs(false);
     if (observer_) notify_observer();
+    if (stop_kinetic_fraction_ > 0 && summary_.n_rows() > rows) {
+      const double kinetic = summary_.rows().back()[3];
+      peak_kinetic_ = std::max(peak_kinetic_, kinetic);
+      if (peak_kinetic_ > 0 && kinetic < stop_kinetic_fraction_ * peak_kinetic_) {
+        result.termination = "at rest";
+        std::ostringstream m;
+        m << "sph: at rest at t = " << loop_.time << " s (step " << loop_.step
+          << "): the kinetic energy " << kinetic << " fell below " << stop_kinetic_fraction_
+          << " of its peak " << peak_kinetic_ << " (sph.stop_kinetic_fraction)";
+        core::Log::info(m.str());
+        break;
+      }
+    }
     const double wall = seconds_since(t_loop);
     if ((checkpoint_steps_ > 0 && loop_.step % checkpoint_steps_ == 0) ||
         (checkpoint_wall_seconds_ > 0 && wall - last_checkpoint_wall_ >= checkpoint_wall_seconds_)) {

@@ -137,6 +137,10 @@ class SphStage {
   LoopState loop_;
   double end_time_, cfl_;
   long max_steps_;
+  /// sph.stop_kinetic_fraction: the run ends when the kinetic energy of a summary row falls
+  /// below this fraction of the largest one so far (0: off) [-].
+  double stop_kinetic_fraction_ = 0;
+  double peak_kinetic_ = 0;  ///< largest kinetic energy of the summary rows [J/m or J]
   double dt_collapse_ratio_;
   double speed_limit_ = 0;
   bool progress_ = true;

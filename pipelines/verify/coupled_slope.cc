@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/log.h"
+#include "coupling/at_rest.h"
 #include "coupling/coupling_stage.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
@@ -49,6 +50,15 @@ CoupledSlopeRun run_coupled_slope(const VerifyOptions& options, int level, doubl
                                                x[2 * i + 1] - seeded.position[2 * p + 1]));
     out.max_speed = std::max(out.max_speed, std::hypot(v[2 * i], v[2 * i + 1]));
   }
+  const auto& prm = scene.parameters();
+  const coupling::AtRestResult rest =
+      coupling::measure_at_rest(seeded, ps, dp, prm.real("sph.gravity"));
+  out.gravity = prm.real("sph.gravity");
+  out.drift = rest.stress_drift;
+  out.median_drift = rest.median_drift;
+  const nlohmann::json report = stage.module(0).report();
+  for (const auto& [key, value] : report.items())
+    if (key.rfind("initial stress: largest yield function", 0) == 0) out.initial_yield_excess = value;
   return out;
 }
 
@@ -59,6 +69,7 @@ int verify_coupled_slope(const VerifyOptions& options) {
   for (int k = 0; k < options.levels; ++k) {
     const CoupledSlopeRun standing = run_coupled_slope(options, k, 1.0);
     const CoupledSlopeRun failing = run_coupled_slope(options, k, trigger);
+    const double g = standing.gravity;
     const bool stands = standing.max_displacement < rest_target * height;
     const bool fails = failing.deposit_runout > 0.1 * height;
     passed = passed && stands && fails;
@@ -68,12 +79,14 @@ int verify_coupled_slope(const VerifyOptions& options) {
     rows.push_back({double(k), 1.0 / std::pow(2.0, k), double(failing.particles),
                     double(failing.steps), failing.wall_seconds, change, failing.deposit_runout,
                     failing.furthest_runout, failing.mass_beyond, standing.max_displacement / height,
-                    standing.max_speed / std::sqrt(9.81 * height), standing.wall_seconds,
+                    standing.max_speed / std::sqrt(g * height), standing.drift,
+                    standing.median_drift, standing.initial_yield_excess, standing.wall_seconds,
                     stands && fails ? 1.0 : 0.0});
     std::ostringstream m;
     m << "  coupled-slope level " << k << ": dp = " << 1.0 / std::pow(2.0, k) << " m, "
       << failing.particles << " particles; F = 1: max displacement "
-      << standing.max_displacement << " m (" << standing.wall_seconds << " s); F = " << trigger
+      << standing.max_displacement << " m, stress drift " << 100 * standing.drift
+      << " % (median " << 100 * standing.median_drift << " %) (" << standing.wall_seconds << " s); F = " << trigger
       << ": deposit runout past the toe " << failing.deposit_runout << " m, furthest particle "
       << failing.furthest_runout << " m (" << failing.wall_seconds << " s)";
     core::Log::info(m.str());
@@ -83,7 +96,10 @@ int verify_coupled_slope(const VerifyOptions& options) {
                "error (deposit runout change from the previous level)",
                "deposit runout past the toe [m]", "furthest particle past the toe [m]",
                "mass beyond the deposit front [kg/m]", "standing: max displacement / H",
-               "standing: max speed / sqrt(g H)", "standing: wall [s]", "passed"},
+               "standing: max speed / sqrt(g H)", "standing: largest stress drift / sigma_v",
+               "standing: median stress drift / sigma_v",
+               "mapped state: largest yield function / stress scale", "standing: wall [s]",
+               "passed"},
               rows);
   return passed ? 0 : 1;
 }

@@ -16,6 +16,12 @@ struct CoupledSlopeRun {
   double mass_beyond = 0;      ///< mass beyond the deposit front [kg/m]
   double max_displacement = 0; ///< largest particle displacement at the end [m]
   double max_speed = 0;        ///< largest speed at the end [m/s]
+  /// At the end against the mapped state (coupling/at_rest.h): largest and median stress drift
+  /// relative to |sigma_v| below three spacings [-].
+  double drift = 0, median_drift = 0;
+  /// Largest f / stress scale of the mapped state in the SPH law (> 0: outside the surface) [-].
+  double initial_yield_excess = 0;
+  double gravity = 9.81;  ///< sph.gravity of the scene [m/s^2]
 };
 
 /// Runs the scene at dp = 1 m / 2^level with the strength divided by factor.

@@ -97,7 +97,7 @@ K0LayersLevel run_k0_layers_level(const VerifyOptions& options, int level) {
   const std::map<std::int32_t, double> y0 = initial_heights(initial);
   K0LayersLevel out;
   // The closed form from the scene's keys, apart from the module's overburden sum.
-  auto measure = [&](const core::Parameters& prm, const sph::ParticleSet& ps, bool initial) {
+  auto measure = [&](const core::Parameters& prm, const sph::ParticleSet& ps, bool at_start) {
     const double g = prm.real("sph.gravity");
     const auto names = prm.list("sph.soil.materials");
     double rho[2], k0[2];
@@ -116,7 +116,7 @@ K0LayersLevel run_k0_layers_level(const VerifyOptions& options, int level) {
                              rho[1] * std::max(d - cover_height, 0.0));
       const double ev = std::abs(s[6 * i + 1] + sv) / sv;
       const double eh = std::abs(s[6 * i] + k0[layer] * sv) / (k0[layer] * sv);
-      if (initial) {
+      if (at_start) {
         out.initial_error = std::max({out.initial_error, ev, eh});
         continue;
       }

@@ -73,3 +73,22 @@ TEST(Interrupt, SigtermWritesCheckpointAndValidFilesThenRestartFinishes) {
                                      0);
   EXPECT_EQ(resumed, 0);
 }
+
+TEST(Interrupt, SigtermStopsTheFemStrengthReductionWithItsStatusAndAManifest) {
+  // The FEM stage writes no checkpoint: a signal in its Newton iterations ends the run at the
+  // next iteration with 128 + signal and a run.json that says so (the factor of safety of this
+  // slope takes minutes, so the signal lands inside it).
+  const std::string dir = testing::TempDir() + "/interrupt-fem-" + std::to_string(getpid());
+  fs::remove_all(dir);
+  const std::string scene =
+      std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/griffiths-lane-slope.prm";
+  const int status = spawn_and_wait({GEOHAZARD_BINARY, "run", scene, "--output", dir, "--quiet",
+                                     "--threads", "1"},
+                                    1500, dir);
+  EXPECT_EQ(status, 128 + SIGTERM);
+  std::ifstream manifest(dir + "/run.json");
+  const std::string json((std::istreambuf_iterator<char>(manifest)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"interrupted\""), std::string::npos);
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}

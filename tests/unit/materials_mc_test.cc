@@ -3,6 +3,7 @@
 // tension, consistency from random trials, strength reduction and the consistent tangent.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
@@ -113,4 +114,35 @@ TEST(MohrCoulomb, ConsistentTangentPredictsTheStressChange) {
   EXPECT_LT((change - C * d).norm(), 1e-3 * change.norm());
   // And it is softer than the elastic tangent along the plastic flow.
   EXPECT_LT((C * d).norm(), (soil.tangent() * d).norm());
+}
+
+TEST(MohrCoulomb, PlaneStrainReturnAgreesWithTheGeneralOneInARotatedFrame) {
+  // A plane-strain trial (t_xz = t_yz = 0) takes the closed-form principal decomposition; the
+  // same trial turned by a 3D rotation takes Eigen's general solver. The law is isotropic, so
+  // turning the second result back must give the first, in every regime (main plane, both
+  // edges, apex, elastic).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const gm::MohrCoulomb mc(soil, gm::Strength{10e3, 30 * deg, 0, 0, 10 * deg, -1});
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  int regimes[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 4000; ++k) {
+    gm::Tensor2 t = gm::Tensor2::Zero();
+    t(0, 0) = 200e3 * u(rng) - 100e3;
+    t(1, 1) = 200e3 * u(rng) - 100e3;
+    t(2, 2) = 200e3 * u(rng) - 100e3;
+    t(0, 1) = t(1, 0) = 80e3 * u(rng);
+    gm::Tensor2 plane, turned;
+    const gm::Regime r = mc.frozen_return(t, 0.0, plane);
+    const gm::Regime rr = mc.frozen_return(R * t * R.transpose(), 0.0, turned);
+    EXPECT_EQ(r, rr) << "trial " << k;
+    const gm::Tensor2 back = R.transpose() * turned * R;
+    EXPECT_LT((back - plane).norm(), 1e-8 * (t.norm() + 10e3)) << "trial " << k;
+    EXPECT_EQ(plane(0, 2), 0.0);
+    EXPECT_EQ(plane(1, 2), 0.0);
+    EXPECT_NEAR(mc.yield_function(plane, 0.0), mc.yield_function(back, 0.0), 1e-6 * (t.norm() + 10e3));
+    ++regimes[static_cast<int>(r)];
+  }
+  for (int g = 0; g < 3; ++g) EXPECT_GT(regimes[g], 50) << "regime " << g << " not sampled";
 }

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "coupling/coupling_stage.h"
 #include "pipelines/scene.h"
@@ -18,7 +20,14 @@ using namespace geohazard::pipelines;
 
 TEST(CoupledDumpsite, TheWasteKeepsItsMassStaysOnTheGroundAndRunsOutPastBothToes) {
   const VerifyOptions options = geohazard::testing_support::verify_options("coupled-dumpsite");
-  const SceneRun run = run_scene_case(options, "coupled-dumpsite.prm", {"sph.end_time=20"}, "run");
+  // The stages without the strength reduction and the at-rest check, and the strength halved
+  // as the trigger: 20 s of the runout.
+  const SceneRun run = run_scene_case(options, "dumpsite.prm",
+                                      {"sph.end_time=20", "sph.stop_kinetic_fraction=0",
+                                       "fem.factor_of_safety.enabled=false",
+                                       "coupling.trigger_fos_multiple=0", "coupling.at_rest_time=0",
+                                       "sph.soil.strength_factor=2", "fem.mesh_size_factor=1"},
+                                      "run");
   ASSERT_EQ(run.status, 0);
   Scene& scene = *run.scene;
   const auto& seeded = scene.coupling_stage()->particles();
@@ -46,6 +55,44 @@ TEST(CoupledDumpsite, TheWasteKeepsItsMassStaysOnTheGroundAndRunsOutPastBothToes
   EXPECT_GT(lowest, -1.0) << "a particle sank through the ground";
   // Toes at x = 50 m (west) and 365 m (east); with phi' reduced to 14.9 deg both flanks
   // (26.6 and 21.8 deg) fail and run out by tens of metres (35 and 30 m after 40 s).
+  EXPECT_LT(west, 50.0 - 10.0);
+  EXPECT_GT(east, 365.0 + 10.0);
+}
+
+TEST(Dumpsite, TheDefaultRunTakesTheSiteFromItsFemStateToRestInOneRun) {
+  // The README's default run as it stands: gravity loading and the factor of safety, the
+  // mapping, the at-rest check, the trigger F = 1.2 FoS and the runout until it stops.
+  const VerifyOptions options = geohazard::testing_support::verify_options("dumpsite");
+  const SceneRun run = run_scene_case(options, "dumpsite.prm", {}, "run");
+  ASSERT_EQ(run.status, 0);
+  std::ifstream in(run.output_dir + "/run.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  const auto& fos = manifest["stages"]["fem"]["strength reduction"];
+  ASSERT_TRUE(fos["bracketed"].get<bool>());
+  // The mound has stood for decades (FoS > 1); its 1V:2H flank without cohesion would have
+  // tan 28 / tan 26.6 = 1.06, and c' = 10 kPa over 25-50 m of waste adds a few tenths.
+  const double F = fos["factor of safety"].get<double>();
+  EXPECT_GT(F, 1.06);
+  EXPECT_LT(F, 2.0);
+  const auto& coupling = manifest["stages"]["coupling"];
+  EXPECT_NEAR(coupling["trigger"]["sph.soil.strength_factor"].get<double>(), 1.2 * F, 1e-12 * F);
+  EXPECT_LT(coupling["at rest"]["median stress drift / |sigma_v| (below 3 dp)"].get<double>(), 0.02);
+  EXPECT_EQ(manifest["stages"]["sph"]["status"].get<std::string>(), "at rest");
+  // The waste keeps its mass and runs out past both toes (x = 50 and 365 m).
+  Scene& scene = *run.scene;
+  const auto& ps = scene.sph_stage()->particles();
+  const double* x = ps.data(sph::Field::position);
+  double west = 1e300, east = -1e300, mass = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    ++n;
+    mass += ps.data(sph::Field::mass)[i];
+    west = std::min(west, x[2 * i]);
+    east = std::max(east, x[2 * i]);
+  }
+  EXPECT_EQ(n, scene.coupling_stage()->particles().size());
+  EXPECT_NEAR(mass, 9875.0 * 1223.2, 1e-9 * mass);
   EXPECT_LT(west, 50.0 - 10.0);
   EXPECT_GT(east, 365.0 + 10.0);
 }

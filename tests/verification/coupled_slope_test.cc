@@ -16,6 +16,10 @@ TEST(CoupledSlope, StandsWithItsStrengthAndRunsOutBelowIt) {
   // metres when it fails; the bound is 1 % of H.
   EXPECT_LT(standing.max_displacement, 0.01 * H);
   EXPECT_LE(standing.deposit_runout, 0.0);
+  // One law in both stages: the mapped state lies inside the SPH Mohr-Coulomb surface, apart
+  // from the interpolation of the FEM's plastic points (measured 6.6e-4 of the stress scale; the
+  // plane-strain Drucker-Prager cone of the same c', phi' leaves it 3.6e-2 outside).
+  EXPECT_LT(standing.initial_yield_excess, 5e-3);
   const CoupledSlopeRun failing = run_coupled_slope(options, 0, 1.3 * 1.371);
   // Failing: the mass runs past the toe by a distance of the order of H (3-4.5 m at dp = 0.5 and
   // 0.25 m), and comes to rest within the 8 s of the run.
