@@ -1,6 +1,7 @@
 add_library(geohazard_core
   error.cc
   files.cc
+  hash.cc
   hdf5_file.cc
   log.cc
   parameters.cc
@@ -10,7 +11,7 @@ add_library(geohazard_core
 )
 geohazard_target_options(geohazard_core)
 geohazard_use_dealii_privately(geohazard_core)
-target_link_libraries(geohazard_core PRIVATE ${VTK_LIBRARIES} ${HDF5_C_LIBRARIES}
+target_link_libraries(geohazard_core PRIVATE ${VTK_LIBRARIES} ${HDF5_C_LIBRARIES} OpenSSL::Crypto
                                      PUBLIC nlohmann_json::nlohmann_json)
 target_include_directories(geohazard_core SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 vtk_module_autoinit(TARGETS geohazard_core MODULES ${VTK_LIBRARIES})

@@ -140,6 +140,9 @@ bool Hdf5Reader::has(const std::string& name) const {
     if (H5Lexists(file_, name.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
   return H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0;
 }
+bool Hdf5Reader::has_attribute(const std::string& name) const {
+  return H5Aexists(file_, name.c_str()) > 0;
+}
 std::vector<double> Hdf5Reader::read_real(const std::string& name) const {
   return read_dataset<double>(file_, name, path_);
 }

@@ -39,6 +39,7 @@ class Hdf5Reader {
   Hdf5Reader& operator=(const Hdf5Reader&) = delete;
 
   bool has(const std::string& name) const;
+  bool has_attribute(const std::string& name) const;
   std::vector<double> read_real(const std::string& name) const;
   std::vector<std::int32_t> read_int(const std::string& name) const;
   std::vector<std::uint8_t> read_byte(const std::string& name) const;

@@ -2,8 +2,10 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -148,6 +150,15 @@ void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& pr
 }
 
 }  // namespace
+
+bool same_setting(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char* end_a = nullptr;
+  char* end_b = nullptr;
+  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+  if (end_a == a.c_str() || *end_a != '\0' || end_b == b.c_str() || *end_b != '\0') return false;
+  return std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
+}
 
 std::vector<std::string> split_trimmed(const std::string& text, char separator) {
   std::vector<std::string> out;

@@ -121,4 +121,8 @@ std::string describe_parameters(const ParameterSchema& schema, const std::string
 /// Splits "a, b ,c" at the separator and trims each item; an empty string gives an empty list.
 std::vector<std::string> split_trimmed(const std::string& text, char separator);
 
+/// Two values of a key are the same setting: equal texts, or numbers equal to round-off
+/// (relative 1e-12), so that "0.5" and "5e-1" agree.
+bool same_setting(const std::string& a, const std::string& b);
+
 }  // namespace geohazard::core

@@ -119,17 +119,6 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
   origin_ = {tank.front()[0], tank.front()[1]};
 }
 
-namespace {
-/// Two key values are the same setting: equal numbers (to round-off) or equal texts.
-bool same_value(const std::string& a, const std::string& b) {
-  if (a == b) return true;
-  char* end_a = nullptr;
-  char* end_b = nullptr;
-  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
-  if (end_a == a.c_str() || *end_a != '\0' || end_b == b.c_str() || *end_b != '\0') return false;
-  return std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
-}
-}  // namespace
 
 std::vector<std::string> CouplingStage::carry_laws(core::Parameters& prm,
                                                    const core::ParameterSchema& schema) const {
@@ -144,7 +133,7 @@ std::vector<std::string> CouplingStage::carry_laws(core::Parameters& prm,
       std::string fallback;
       for (const auto& e : schema.entries())
         if (e.section == "sph.soil" && e.key == key) fallback = e.default_value;
-      if (!same_value(given, value) && !same_value(given, fallback))
+      if (!core::same_setting(given, value) && !core::same_setting(given, fallback))
         throw core::InputError(scene_file_, path,
                                "is " + given + ", but fem.materials gives '" + name + "' " + key +
                                    " = " + value +
@@ -263,6 +252,11 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     out.write("mass", particles_.mass);
     if (!particles_.pore_pressure.empty()) out.write("pore_pressure", particles_.pore_pressure);
     out.attribute("source", state_file);
+    // What the SPH stage takes from the coupling besides the particles: a rerun from it
+    // (`geohazard run --from sph`) reads them back with restore().
+    if (!state_keys_.empty()) out.attribute("scene keys", state_keys_);
+    out.attribute("strength factor", strength_factor_);
+    out.attribute("ground lines", wall_lines());
     out.close();
   }
   {
@@ -289,6 +283,29 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
   m << "coupling: " << particles_.size() << " particles seeded at dp = " << dp_ << " m";
   core::Log::info(m.str());
   return record;
+}
+
+void CouplingStage::restore(const std::string& output_dir) {
+  const std::string file = particle_file(output_dir);
+  const core::Hdf5Reader in(file);
+  for (const char* name : {"strength factor", "ground lines"})
+    if (!in.has_attribute(name))
+      throw core::InputError(file, name,
+                             "the particle file holds no such attribute (written by an older "
+                             "geohazard): run the coupling stage again (--from coupling)");
+  strength_factor_ = in.real_attribute("strength factor");
+  ground_.clear();
+  for (const auto& line : core::split_trimmed(in.text_attribute("ground lines"), ';')) {
+    std::vector<double> xy;
+    for (const auto& v : core::split_trimmed(line, ',')) xy.push_back(std::stod(v));
+    if (!xy.empty()) ground_.push_back(std::move(xy));
+  }
+  if (strength_factor_ > 0) {
+    std::ostringstream m;
+    m << "coupling: the runout starts with the strength divided by " << strength_factor_
+      << ", as the coupling stage of " << file << " set it";
+    core::Log::info(m.str());
+  }
 }
 
 }  // namespace geohazard::coupling

@@ -3,6 +3,9 @@
 /// maps the fields onto them (coupling/seeding.h), then writes the particle file the SPH stage
 /// starts from (coupling/particles_t0.h5: position, material, stress, mass, pore_pressure) and
 /// its ParaView view (coupling/particles_t0.vtp). Reads only fem/fem_state.h5 and the scene.
+/// Root attributes of the particle file: "source" (the FEM state), "scene keys" (JSON of the
+/// keys it is made from, pipelines/hand_off.h), "strength factor" (the trigger's, 0: the
+/// scene's own) and "ground lines" (as geometry.wall_lines).
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -38,6 +41,13 @@ class CouplingStage {
   std::vector<std::string> carry_laws(core::Parameters& prm,
                                       const core::ParameterSchema& schema) const;
 
+  /// The scene keys the particle file is made from (JSON), written into it by run().
+  void set_state_keys(const std::string& json) { state_keys_ = json; }
+  /// Takes what the SPH stage needs from the coupling (the trigger's strength factor and the
+  /// ground lines) from output_dir's particle file that an earlier run() wrote, for a rerun
+  /// from the SPH stage; the particles stay in the file. Throws InputError naming the file.
+  void restore(const std::string& output_dir);
+
   /// The strength factor of the runout that the last run() set from the FEM factor of safety
   /// (coupling.trigger_fos_multiple), 0 when the scene gives its own.
   double trigger_strength_factor() const { return strength_factor_; }
@@ -52,6 +62,7 @@ class CouplingStage {
 
  private:
   std::string scene_file_;
+  std::string state_keys_;
   std::vector<std::string> moving_;        ///< FEM material names of the moving body
   std::vector<std::string> rigid_;         ///< FEM material names of the rigid ground
   std::map<std::string, double> density_;  ///< FEM bulk density by material name [kg/m3]

@@ -201,6 +201,7 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
   for (const auto& [id, name] : material_names)
     names += (names.empty() ? "" : ";") + std::to_string(id) + ":" + name;
   out.attribute("material names", names);
+  if (!settings.state_keys.empty()) out.attribute("scene keys", settings.state_keys);
   out.write("cells/material_id", material);
   out.write("cells/vertices", vertices);
   out.write("cells/displacement", displacement);

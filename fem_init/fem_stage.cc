@@ -6,6 +6,8 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -16,6 +18,8 @@
 #include "fem_init/fem_output.h"
 #include "fem_init/geostatic.h"
 #include "fem_init/seepage.h"
+#include "meshes/profile.h"
+#include "meshes/profile_mesh.h"
 #include "meshes/site_mesh.h"
 
 namespace geohazard::fem_init {
@@ -28,6 +32,45 @@ std::unique_ptr<Utilities::MPI::MPI_InitFinalize> g_mpi;
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// A survey profile as fem.mesh: the .geo and .msh meshed from it, in a private temporary
+/// folder until run() copies them under fem/; the folder goes with the stage.
+struct SurveyMesh {
+  std::string csv, geo, msh, dir;
+  double mesh_size = 0;
+  std::size_t cells = 0;
+  SurveyMesh() = default;
+  SurveyMesh(const SurveyMesh&) = delete;
+  SurveyMesh& operator=(const SurveyMesh&) = delete;
+  ~SurveyMesh() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+
+  /// Meshes csv as `geohazard mesh` does, at its mesh_size times size_factor; nothing is
+  /// written in the scene's output before run(). Throws InputError naming fem.mesh.
+  void make(const std::string& file, double size_factor, const std::string& scene) {
+    namespace fs = std::filesystem;
+    const meshes::Profile profile = meshes::read_profile(file);
+    if (profile.mesh_size <= 0)
+      throw core::InputError(scene, "fem.mesh",
+                             file + " gives no mesh size: add '# mesh_size = H' to the profile");
+    static int counter = 0;
+    dir = (fs::temp_directory_path() /
+           ("geohazard-mesh-" + std::to_string(getpid()) + "-" + std::to_string(counter++)))
+              .string();
+    fs::create_directories(dir);
+    meshes::ProfileMeshOptions options;
+    options.mesh_size = profile.mesh_size * size_factor;
+    options.output = (fs::path(dir) / (fs::path(file).stem().string() + ".geo")).string();
+    const meshes::ProfileMeshSummary summary = meshes::mesh_profile(file, options);
+    csv = file;
+    geo = summary.geo;
+    msh = summary.msh;
+    mesh_size = summary.mesh_size;
+    cells = summary.n_cells;
+  }
+};
 }  // namespace
 
 void ensure_mpi() {
@@ -64,6 +107,7 @@ struct FemStage::Impl {
   std::map<unsigned, HydraulicBoundary> hydraulic;  ///< by boundary id
   std::map<unsigned, std::string> boundary_names;   ///< by boundary id
   double mesh_seconds = 0;
+  SurveyMesh survey;  ///< fem.mesh as a survey profile
 };
 
 void FemStage::declare_parameters(core::ParameterSchema& schema) {
@@ -77,7 +121,13 @@ FemStage::FemStage(const core::Parameters& prm) : impl_(std::make_unique<Impl>()
   meshes::MeshingOptions meshing;
   meshing.size_factor = m.settings.size_factor;
   try {
-    m.mesh = meshes::read_gmsh(m.settings.mesh_file, "", meshing);
+    if (std::filesystem::path(m.settings.mesh_file).extension() == ".csv") {
+      m.survey.make(m.settings.mesh_file, m.settings.size_factor, m.settings.scene_file);
+      m.mesh = meshes::read_gmsh(m.survey.msh, "");
+      m.mesh.file = m.settings.mesh_file;  // messages name the profile, not the temporary mesh
+    } else {
+      m.mesh = meshes::read_gmsh(m.settings.mesh_file, "", meshing);
+    }
   } catch (const core::InputError& e) {
     throw core::InputError(m.settings.scene_file, "fem.mesh", e.what());
   }
@@ -110,6 +160,10 @@ FemStage::FemStage(const core::Parameters& prm) : impl_(std::make_unique<Impl>()
 }
 
 FemStage::~FemStage() = default;
+
+const std::string& FemStage::mesh_file() const { return impl_->settings.mesh_file; }
+
+void FemStage::set_state_keys(const std::string& json) { impl_->settings.state_keys = json; }
 
 std::string FemStage::describe() const {
   std::ostringstream out;
@@ -188,7 +242,14 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
 
   const auto t1 = std::chrono::steady_clock::now();
   const std::string dir = output_dir + "/fem";
-  if (mpi_rank() == 0) std::filesystem::create_directories(dir);
+  if (mpi_rank() == 0) {
+    std::filesystem::create_directories(dir);
+    // The survey profile's mesh, as `geohazard mesh` writes it, beside the fields it carries.
+    for (const std::string& f : {m.survey.geo, m.survey.msh})
+      if (!f.empty())
+        std::filesystem::copy_file(f, dir + "/" + std::filesystem::path(f).filename().string(),
+                                   std::filesystem::copy_options::overwrite_existing);
+  }
   mpi_barrier();
   write_fields(dir, *m.geostatic, m.seepage.get());
   std::map<unsigned, std::string> material_names;
@@ -255,6 +316,13 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
     f["table"] = "fem/factor_of_safety.csv";
     r["strength reduction"] = f;
   }
+  if (!m.survey.csv.empty())
+    r["mesh from the survey profile"] = {
+        {"profile", m.survey.csv},
+        {"mesh size [m]", m.survey.mesh_size},
+        {"cells", m.survey.cells},
+        {"geo", "fem/" + std::filesystem::path(m.survey.geo).filename().string()},
+        {"msh", "fem/" + std::filesystem::path(m.survey.msh).filename().string()}};
   r["wall time mesh [s]"] = m.mesh_seconds;
   r["wall time solve [s]"] = solve_seconds;
   if (m.seepage) {

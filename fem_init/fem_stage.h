@@ -42,6 +42,12 @@ class FemStage {
   explicit FemStage(const core::Parameters& prm);
   ~FemStage();
 
+  /// The mesh file fem.mesh names, resolved against the scene's folder (.geo, .msh or a survey
+  /// profile .csv, which the constructor meshes and run() writes as fem/NAME.geo and .msh).
+  const std::string& mesh_file() const;
+  /// The scene keys the state is made from (JSON), written into fem/fem_state.h5 by run().
+  void set_state_keys(const std::string& json);
+
   /// "materials: ..., cells, dofs" lines for `geohazard check`.
   std::string describe() const;
   /// Solves and writes output_dir/fem/fem.pvd and its .vtu files; returns the stage record of

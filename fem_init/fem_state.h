@@ -18,7 +18,9 @@
 ///                                            strength reduction [-] (0: none found); only when
 ///                                            fem.factor_of_safety.enabled
 /// Root attributes: "format" = "geohazard-fem-state-1", "cells", "points per cell", "gravity"
-/// [m/s^2], "water density" [kg/m^3], "material names" ("id:name;id:name").
+/// [m/s^2], "water density" [kg/m^3], "material names" ("id:name;id:name"), and, when the
+/// scene wrote it, "scene keys": the JSON object of the keys the state is made from
+/// (pipelines/hand_off.h), which `geohazard run --from coupling` compares with the scene.
 
 #include <cstdint>
 #include <map>

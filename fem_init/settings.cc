@@ -10,11 +10,14 @@ namespace geohazard::fem_init {
 
 void declare_parameters(core::ParameterSchema& s) {
   s.add_text("fem", "mesh", "",
-             "site mesh: a gmsh .geo (meshed into quadrilaterals at load) or .msh, relative to "
-             "the scene file");
+             "site mesh, relative to the scene file: a gmsh .geo (meshed into quadrilaterals at "
+             "load), a .msh, or a survey profile .csv (format: docs/design.md), meshed as "
+             "`geohazard mesh` does at its mesh_size times fem.mesh_size_factor, the .geo and "
+             ".msh written under fem/");
   s.add_integer("fem", "refinements", 0, 0, 10, "global refinements of the gmsh mesh");
   s.add_real("fem", "mesh_size_factor", 1.0, 1e-3, 1e3, "-",
-             "gmsh Mesh.MeshSizeFactor applied to the sizes of a .geo");
+             "gmsh Mesh.MeshSizeFactor applied to the sizes of a .geo; for a profile .csv it "
+             "multiplies the CSV's mesh_size");
   s.add_integer("fem", "degree", 2, 1, 3,
                 "polynomial degree of the displacement (2 represents the linear geostatic "
                 "stress of a uniform layer exactly)");

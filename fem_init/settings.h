@@ -114,7 +114,7 @@ struct FactorOfSafetySettings {
 
 struct FemSettings {
   std::string scene_file;  ///< the scene, for messages
-  std::string mesh_file;   ///< resolved path of the .geo or .msh
+  std::string mesh_file;   ///< resolved path of the .geo, .msh or survey profile .csv
   int refinements = 0;     ///< global refinements of the gmsh mesh
   double size_factor = 1;  ///< gmsh mesh size factor for .geo files [-]
   int degree = 2;          ///< polynomial degree of the displacement (FE_Q)
@@ -129,6 +129,9 @@ struct FemSettings {
   SeepageSettings seepage;
   PlasticitySettings plasticity;
   FactorOfSafetySettings factor_of_safety;
+  /// The scene keys the state is made from, as JSON (fem_state.h5 attribute "scene keys", read
+  /// by `geohazard run --from coupling`); empty: not written.
+  std::string state_keys;
 
   bool any_plastic() const {
     for (const auto& m : materials)

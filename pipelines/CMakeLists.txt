@@ -23,6 +23,8 @@ endif()
 
 add_library(geohazard_pipelines
   scene.cc
+  hand_off.cc
+  paraview_state.cc
   verify/verification.cc
   verify/case_runner.cc
   verify/coupled_column.cc

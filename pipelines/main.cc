@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every command");
 
-  std::string scene_file, output, restart, format = "prm", case_name;
+  std::string scene_file, output, restart, from, format = "prm", case_name;
   std::vector<std::string> overrides;
   int threads = 0, levels = 3;
   bool overwrite = false, quiet = false, verbose = false, no_plots = false;
@@ -34,8 +34,14 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a key: section.key=value (repeatable)");
   run->add_option("--threads,-t", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 4096));
   run->add_option("--restart", restart, "continue from an HDF5 checkpoint");
+  run->add_option("--from", from,
+                  "rerun from a stage, starting from the saved state of the one before in the "
+                  "output directory (fem/fem_state.h5 or coupling/particles_t0.h5); the keys "
+                  "that state was made from must not have changed")
+      ->check(CLI::IsMember({"coupling", "sph"}));
   run->add_flag("--overwrite", overwrite, "replace the contents of a non-empty output directory");
   run->add_flag("--quiet,-q", quiet, "no progress line");
+  run->add_flag("--no-plots", no_plots, "no PNG plots of the runout and the deposit");
   run->add_flag("--verbose,-v", verbose, "detail lines (Newton iterations of the FEM stage)");
 
   auto* check = app.add_subcommand("check", "parse and validate a scene, print its stages, modules and fields");
@@ -98,9 +104,11 @@ int main(int argc, char** argv) {
       pipelines::RunOptions options;
       options.output_dir = output;
       options.restart_file = restart;
+      options.from = from;
       options.overwrite = overwrite;
       options.threads = threads;
       options.progress = !quiet;
+      options.plots = !no_plots;
       return scene.run(options);
     }
     if (*check) {

@@ -4,18 +4,23 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <iostream>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/files.h"
+#include "core/hash.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "coupling/at_rest.h"
 #include "coupling/coupling_stage.h"
 #include "fem_init/fem_stage.h"
+#include "pipelines/hand_off.h"
+#include "pipelines/paraview_state.h"
 #include "sph/module.h"
 #include "sph/sph_stage.h"
 
@@ -152,11 +157,59 @@ std::vector<std::string> Scene::used_sections() const {
 }
 
 namespace {
-void clear_previous_output(const std::string& dir) {
-  for (const char* entry : {"fem", "sph", "state", "run.json"}) {
+/// Removes the named entries of an earlier run's output.
+void clear_previous_output(const std::string& dir, const std::vector<std::string>& entries) {
+  for (const auto& entry : entries) {
     std::error_code ec;
     fs::remove_all(fs::path(dir) / entry, ec);
   }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A file of the run in run.json: its path (relative to the output directory when under it)
+/// and its SHA-256, as `sha256sum` prints it.
+nlohmann::ordered_json file_record(const std::string& path, const std::string& dir) {
+  const fs::path rel = fs::path(path).lexically_normal().lexically_relative(fs::path(dir).lexically_normal());
+  const bool inside = !rel.empty() && *rel.begin() != "..";
+  return {{"file", inside ? rel.string() : path}, {"sha256", core::sha256_file(path)}};
+}
+
+#ifndef GEOHAZARD_PYTHON
+#define GEOHAZARD_PYTHON "python3"
+#endif
+#ifndef GEOHAZARD_SOURCE_DIR
+#define GEOHAZARD_SOURCE_DIR "."
+#endif
+
+/// The run's plots (scripts/plot_run.py: runout and kinetic energy against time, the deposit
+/// over the initial profile, as PNG under sph/); a missing python or matplotlib is a warning.
+void plot_run(const std::string& dir) {
+  const std::string script = std::string(GEOHAZARD_SOURCE_DIR) + "/scripts/plot_run.py";
+  const char* env_python = std::getenv("GEOHAZARD_PYTHON");
+  const std::string python = env_python ? env_python : GEOHAZARD_PYTHON;
+  const std::string cmd = python + " \"" + script + "\" \"" + dir + "\"";
+  if (std::system(cmd.c_str()) != 0)
+    core::Log::warning("plotting failed (python3 with matplotlib needed): " + cmd);
+}
+
+/// The record of a stage that a rerun (--from) did not run again: the record of the run.json
+/// that wrote its state, when there is one, marked as reused.
+nlohmann::ordered_json reused_record(const nlohmann::ordered_json& previous, const std::string& stage,
+                                     const std::string& state_file, const std::string& dir) {
+  nlohmann::ordered_json r;
+  r["status"] = "reused";
+  r["state"] = file_record(state_file, dir);
+  if (previous.contains("stages") && previous["stages"].contains(stage)) {
+    const auto& earlier = previous["stages"][stage];
+    // Reused in the last run too: the record of the run that computed it.
+    const char* inner = "record of the run that wrote it";
+    r[inner] = earlier.value("status", "") == "reused" && earlier.contains(inner) ? earlier[inner]
+                                                                                 : earlier;
+  }
+  return r;
 }
 }  // namespace
 
@@ -192,21 +245,59 @@ int Scene::check_at_rest(const std::string& dir, nlohmann::ordered_json& record)
 int Scene::run(const RunOptions& options) {
   const std::string dir = options.output_dir.empty() ? "out/" + name() : options.output_dir;
   const bool restart = !options.restart_file.empty();
+  const std::string& from = options.from;
   if (restart && sph_after_coupling_)
     throw core::InputError(options.restart_file, "--restart",
                            "a scene with the coupling stage cannot be restarted yet (its SPH "
-                           "stage starts from the coupling's particle file)");
+                           "stage starts from the coupling's particle file); --from sph reruns "
+                           "the runout from that file");
   if (restart && !fs::is_regular_file(options.restart_file))
     throw core::InputError(options.restart_file, "--restart", "checkpoint file not found");
-  core::check_output_directory(dir, options.overwrite, restart);
+  if (!from.empty()) {
+    if (from != "coupling" && from != "sph")
+      throw core::InputError(prm_.source_file(), "--from",
+                             "'" + from + "' is not a stage to rerun from (coupling or sph)");
+    if (from == "coupling" ? !coupling_ : !sph_after_coupling_)
+      throw core::InputError(prm_.source_file(), "scene.stages",
+                             "--from " + from + " reruns the scene from the saved state of the "
+                             "stage before it: the scene needs the stages " +
+                                 std::string(from == "coupling" ? "fem, coupling" : "fem, coupling, sph"));
+    check_rerun_state(rerun_state_file(dir, from),
+                      state_keys(prm_, from == "coupling" ? "fem" : "coupling", fem_->mesh_file()),
+                      from);
+  }
+  // What each saved state is made from, written into it for a later --from.
+  if (fem_ && from.empty()) fem_->set_state_keys(state_keys(prm_, "fem", fem_->mesh_file()).dump());
+  if (coupling_ && from != "sph")
+    coupling_->set_state_keys(state_keys(prm_, "coupling", fem_->mesh_file()).dump());
+  core::check_output_directory(dir, options.overwrite, restart || !from.empty());
   if (restart && sph_) sph_->restore(options.restart_file);
   if (options.threads > 0) omp_set_num_threads(options.threads);
+  // The run.json of the run whose state a rerun starts from: its records of the stages reused.
+  nlohmann::ordered_json previous;
+  if (!from.empty()) {
+    std::ifstream in(dir + "/run.json");
+    previous = nlohmann::ordered_json::parse(in, nullptr, false);
+    if (previous.is_discarded()) previous = nlohmann::ordered_json::object();
+  }
   // MPI runs (fem stage only): every rank has checked the directory before rank 0 creates it.
   const bool root = fem_init::mpi_rank() == 0;
   fem_init::mpi_barrier();
   if (root) {
     core::create_output_directory(dir);
-    if (options.overwrite && !restart) clear_previous_output(dir);
+    if (options.overwrite && !restart && from.empty())
+      clear_previous_output(dir, {"fem", "coupling", "sph", "state", "run.json",
+                                  "paraview_state.py"});
+    if (!from.empty()) {
+      // The later stages' files of the last run are replaced; the earlier ones are kept.
+      const std::vector<std::string> later =
+          from == "coupling" ? std::vector<std::string>{"coupling", "sph", "state"}
+                             : std::vector<std::string>{"sph", "state"};
+      clear_previous_output(dir, later);
+      core::Log::info("rerun from the " + from + " stage: " + dir + "/" +
+                      (from == "coupling" ? "fem" : "fem and coupling") +
+                      " kept, the files of the later stages replaced");
+    }
   }
   fem_init::mpi_barrier();
   core::install_interrupt_handlers();
@@ -216,15 +307,30 @@ int Scene::run(const RunOptions& options) {
   manifest["scene_file"] = prm_.source_file();
   manifest["git_revision"] = git_revision();
   manifest["threads"] = omp_get_max_threads();
+  manifest["scene_file sha256"] = core::sha256_file(prm_.source_file());
   manifest["restart_from"] = options.restart_file;
+  if (!from.empty()) manifest["rerun from"] = from;
   // Only the sections the scene uses: a water scene lists no FEM or soil keys.
   manifest["parameters"] =
       nlohmann::json::parse(prm_.to_json([this](const std::string& p) { return uses(p); }));
   int status = core::exit_ok;
   const auto t0 = std::chrono::steady_clock::now();
-  if (fem_) {
+  if (fem_ && !from.empty()) {
+    manifest["stages"]["fem"] =
+        reused_record(previous, "fem", rerun_state_file(dir, "coupling"), dir);
+  } else if (fem_) {
     try {
-      manifest["stages"]["fem"] = fem_->run(dir);
+      const auto t = std::chrono::steady_clock::now();
+      nlohmann::ordered_json record = fem_->run(dir);
+      record["inputs"] = {file_record(fem_->mesh_file(), dir)};
+      if (root) {
+        nlohmann::ordered_json outputs = {file_record(dir + "/fem/fem_state.h5", dir), "fem/fem.pvd"};
+        for (const char* f : {"fem/factor_of_safety.csv", "fem/phreatic_line.csv"})
+          if (fs::exists(fs::path(dir) / f)) outputs.push_back(f);
+        record["outputs"] = outputs;
+      }
+      record["wall time [s]"] = seconds_since(t);
+      manifest["stages"]["fem"] = record;
     } catch (const core::NumericalError& e) {
       manifest["stages"]["fem"] = {{"status", "numerical failure"}, {"diagnostic", e.what()}};
       status = core::exit_numerical;
@@ -236,8 +342,21 @@ int Scene::run(const RunOptions& options) {
     }
   }
   if (coupling_ && status == core::exit_ok) {
+    const auto t = std::chrono::steady_clock::now();
     for (const auto& line : carried_laws_) core::Log::info(line);
-    manifest["stages"]["coupling"] = coupling_->run(dir);
+    if (from == "sph") {
+      coupling_->restore(dir);
+      manifest["stages"]["coupling"] =
+          reused_record(previous, "coupling", rerun_state_file(dir, "sph"), dir);
+      core::Log::info("coupling: the mapped particles and the record of their at-rest check are "
+                      "the last run's (--from sph)");
+    } else {
+      nlohmann::ordered_json& record = manifest["stages"]["coupling"];
+      record = coupling_->run(dir);
+      record["inputs"] = {file_record(dir + "/fem/fem_state.h5", dir)};
+      record["outputs"] = {file_record(coupling::CouplingStage::particle_file(dir), dir),
+                           "coupling/particles_t0.vtp", "coupling/ground.csv"};
+    }
     if (sph_after_coupling_) {
       prm_.set("geometry.particle_file", coupling::CouplingStage::particle_file(dir));
       if (coupling_->trigger_strength_factor() > 0) {
@@ -251,16 +370,25 @@ int Scene::run(const RunOptions& options) {
         const std::string& given = prm_.text("geometry.wall_lines");
         prm_.set("geometry.wall_lines", given.empty() ? ground : given + "; " + ground);
       }
-      status = check_at_rest(dir, manifest["stages"]["coupling"]);
+      if (from != "sph") status = check_at_rest(dir, manifest["stages"]["coupling"]);
       if (core::interrupt_requested()) status = 128 + core::interrupt_signal();
     }
+    if (from != "sph") manifest["stages"]["coupling"]["wall time [s]"] = seconds_since(t);
   }
   if (sph_after_coupling_ && status == core::exit_ok) sph_ = std::make_unique<sph::SphStage>(prm_);
+  std::string runout_line;
   if (sph_ && status == core::exit_ok) {
     sph_->set_progress(options.progress);
     nlohmann::ordered_json stage;
+    const auto t = std::chrono::steady_clock::now();
+    nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+    if (!prm_.text("geometry.particle_file").empty())
+      inputs.push_back(file_record(prm_.text("geometry.particle_file"), dir));
+    if (restart) inputs.push_back(file_record(options.restart_file, dir));
+    stage["inputs"] = inputs;
     try {
       const sph::StageResult r = sph_->run(dir, options.restart_file);
+      runout_line = r.runout;
       stage["status"] = r.termination;
       stage["steps"] = r.steps;
       stage["time [s]"] = r.time;
@@ -282,13 +410,62 @@ int Scene::run(const RunOptions& options) {
       core::Log::warning(e.what());
     }
     stage["report"] = sph_->report();
+    nlohmann::ordered_json outputs = nlohmann::ordered_json::array();
+    for (const char* f : {"/sph/summary.csv", "/sph/deposit_profile.csv"})
+      if (fs::exists(dir + f)) outputs.push_back(file_record(dir + f, dir));
+    for (std::size_t k = 0; k < sph_->n_bodies(); ++k)
+      outputs.push_back("sph/" + (sph_->n_bodies() == 1 ? std::string("sph") : sph_->body_name(k)) +
+                        ".pvd");
+    stage["outputs"] = outputs;
+    stage["wall time [s]"] = seconds_since(t);
     manifest["stages"]["sph"] = stage;
   }
-  manifest["wall time [s]"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  manifest["wall time [s]"] = seconds_since(t0);
   manifest["warnings"] = core::Log::warnings();
   if (!root) return status;
+  // The ParaView state that opens every stage's files together.
+  std::vector<StateSource> sources;
+  if (fs::exists(dir + "/fem/fem.pvd"))
+    sources.push_back({"fem/fem.pvd", "fem", "mean_effective_stress [Pa]", false, true});
+  if (fs::exists(dir + "/coupling/particles_t0.vtp"))
+    sources.push_back({"coupling/particles_t0.vtp", "coupling particles", "", true, false});
+  if (sph_) {
+    const auto fields = prm_.list("output.fields");
+    const bool velocity = std::find(fields.begin(), fields.end(), "velocity") != fields.end();
+    double peak_speed = 0;  // summary.csv's max velocity over the run: one scale for every frame
+    for (const auto& row : sph_->summary().rows()) peak_speed = std::max(peak_speed, row[5]);
+    for (std::size_t k = 0; k < sph_->n_bodies(); ++k) {
+      const std::string series = sph_->n_bodies() == 1 ? "sph" : sph_->body_name(k);
+      if (fs::exists(dir + "/sph/" + series + ".pvd"))
+        sources.push_back({"sph/" + series + ".pvd", sph_->n_bodies() == 1 ? series : "sph " + series,
+                           velocity ? "velocity [m/s]" : "", true, true, peak_speed});
+    }
+  }
+  if (!sources.empty()) {
+    core::write_file_atomically(dir + "/paraview_state.py", paraview_state(dir, name(), sources));
+    manifest["paraview state"] = "paraview_state.py";
+  }
   core::write_file_atomically(dir + "/run.json", manifest.dump(2) + "\n");
+  // The last lines: the factor of safety, the runout, where the files are.
+  if (status == core::exit_ok && manifest.contains("stages") && manifest["stages"].contains("fem")) {
+    const auto& fem = manifest["stages"]["fem"];
+    const auto& record = fem.contains("record of the run that wrote it")
+                             ? fem["record of the run that wrote it"]
+                             : fem;
+    if (record.contains("strength reduction")) {
+      const auto& f = record["strength reduction"];
+      std::ostringstream m;
+      m << "factor of safety " << f.value("factor of safety", 0.0)
+        << (f.value("bracketed", false) ? "" : " (not bracketed)") << " (stable at F = "
+        << f.value("stable factor", 0.0) << ", fails at F = " << f.value("failed factor", 0.0)
+        << "; fem/factor_of_safety.csv)";
+      core::Log::info(m.str());
+    }
+  }
+  if (status == core::exit_ok && !runout_line.empty()) {
+    core::Log::info(runout_line);
+    if (options.plots) plot_run(dir);
+  }
   if (status == core::exit_ok && fem_)
     core::Log::info("ParaView files: " + (fs::absolute(dir) / "fem" / "fem.pvd").string());
   if (status == core::exit_ok && sph_) {

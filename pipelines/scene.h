@@ -28,9 +28,15 @@ core::ParameterSchema scene_schema();
 struct RunOptions {
   std::string output_dir;  ///< empty: out/<scene name>
   std::string restart_file;
+  /// "coupling" or "sph": rerun from the saved state of the stage before it in output_dir
+  /// (fem/fem_state.h5, coupling/particles_t0.h5), whose scene keys must not have changed;
+  /// empty: every stage.
+  std::string from;
   bool overwrite = false;
   int threads = 0;  ///< 0: OpenMP default
   bool progress = true;
+  /// PNG plots of the runout and the deposit (scripts/plot_run.py) after a runout.
+  bool plots = true;
 };
 
 class Scene {

@@ -13,6 +13,7 @@ add_library(geohazard_sph
   soil.cc
   soil_pairs.cc
   sph_stage.cc
+  runout.cc
   stability.cc
   water.cc
 )

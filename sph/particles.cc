@@ -24,6 +24,7 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"artificial_stress", "m2/s2", 6, false, false},
     {"wall_mirror", "-", 6, true, true},
     {"wall_image", "m", 0, true, true},
+    {"initial_position", "m", 0, true, true},
 }};
 }  // namespace
 

@@ -35,6 +35,7 @@ enum class Field : int {
                   ///< components (symmetric): diag(+-1) behind tank faces, I - 2 n n^T behind a
                   ///< wall line, -I behind a corner [-]
   wall_image,     ///< mirror image of a wall particle in the wall behind which it lies [m]
+  initial_position,  ///< where the particle was at t = 0 [m], for the runout (sph/runout.h)
   count
 };
 

@@ -287,6 +287,8 @@ std::vector<Field> SoilModule::fields() const {
                        Field::density_rate,      Field::stress,
                        Field::plastic_strain,    Field::volumetric_plastic_strain,
                        Field::velocity_gradient, Field::wall_mirror};
+  // The runout is measured against where each particle started (sph/runout.h).
+  f.push_back(Field::initial_position);
   if (kernel_correction_) f.push_back(Field::kernel_correction);
   if (separation_) f.push_back(Field::separation_strain);
   if (artificial_stress_) f.push_back(Field::artificial_stress);

@@ -16,6 +16,7 @@
 #include "core/vtk_writer.h"
 #include "sph/interaction.h"
 #include "sph/probes.h"
+#include "sph/runout.h"
 #include "sph/stability.h"
 
 namespace fs = std::filesystem;
@@ -365,13 +366,19 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
   fs::create_directories(output_dir_ + "/sph");
   fs::create_directories(output_dir_ + "/state");
   // In 2D the energy is per metre of thickness.
-  summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv",
-                              {"time [s]", "step", "dt [s]",
-                               env_.dim == 2 ? "kinetic energy [J/m]" : "kinetic energy [J]",
-                               "front position [m]", "max velocity [m/s]", "particles",
-                               "deposit front [m]",
-                               env_.dim == 2 ? "mass beyond deposit front [kg/m]"
-                                             : "mass beyond deposit front [kg]"});
+  std::vector<std::string> columns = {
+      "time [s]", "step", "dt [s]", env_.dim == 2 ? "kinetic energy [J/m]" : "kinetic energy [J]",
+      "front position [m]", "max velocity [m/s]", "particles", "deposit front [m]",
+      env_.dim == 2 ? "mass beyond deposit front [kg/m]" : "mass beyond deposit front [kg]"};
+  if (Runout::applies(moving_sets())) {
+    for (const char* c : {"deposit rear [m]", "runout +x from the toe [m]",
+                          "runout -x from the toe [m]"})
+      columns.emplace_back(c);
+    columns.emplace_back(env_.dim == 2 ? "moved volume (|u| > dp) [m3/m]" : "moved volume (|u| > dp) [m3]");
+    columns.emplace_back(env_.dim == 2 ? "mass outside the initial body [kg/m]"
+                                       : "mass outside the initial body [kg]");
+  }
+  summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv", columns);
   probes_->open(output_dir_ + "/sph");
   if (restart) {
     summary_.resume(loop_.time);
@@ -431,17 +438,12 @@ void SphStage::write_summary_row() {
   // Fixed-order sums so that the figures do not depend on the thread count.
   double ke = 0, front = -1e300, vmax2 = 0;
   std::size_t count = 0;
-  // Moving particles per column of width dp along x, for the deposit front: a thin sheet of
-  // single particles running ahead of the body is not the runout.
-  const double x0 = geometry_.domain.lower[0], dp = env_.dp;
-  const std::size_t n_columns = static_cast<std::size_t>((geometry_.domain.upper[0] - x0) / dp) + 2;
-  column_count_.assign(n_columns, 0);
-  column_front_.assign(n_columns, -1e300);
-  auto column = [&](double xi) {
-    const double c = std::floor((xi - x0) / dp);
-    return static_cast<std::size_t>(std::clamp(c, 0.0, double(column_count_.size() - 1)));
-  };
-  // Every body's moving particles (in body order).
+  // The deposit front: a thin sheet of single particles running ahead of the body is not the
+  // runout (sph/runout.h).
+  const std::vector<const ParticleSet*> sets = moving_sets();
+  const Runout runout(geometry_.domain.lower[0], geometry_.domain.upper[0], env_.dp,
+                      static_cast<int>(deposit_thickness_));
+  const double deposit = runout.deposit_front(sets);
   for (const auto& b : bodies_) {
     const std::size_t n = b.particles.n_active();
     const double* x = b.particles.data(Field::position);
@@ -455,22 +457,9 @@ void SphStage::write_summary_row() {
       ke += 0.5 * m[i] * v2;
       front = std::max(front, x[dim * i]);
       vmax2 = std::max(vmax2, v2);
-      const std::size_t c = column(x[dim * i]);
-      ++column_count_[c];
-      column_front_[c] = std::max(column_front_[c], x[dim * i]);
       ++count;
     }
   }
-  // The deposit front: the furthest particle of the furthest column holding at least
-  // deposit_thickness particles (the same convention as the front position: a particle
-  // centre). In 3D a column spans the domain's whole width, so the count is a thickness only
-  // in 2D.
-  double deposit = std::nan("");
-  for (std::size_t c = column_count_.size(); c-- > 0;)
-    if (column_count_[c] >= static_cast<std::size_t>(deposit_thickness_)) {
-      deposit = column_front_[c];
-      break;
-    }
   double beyond = 0;
   for (const auto& b : bodies_) {
     const std::size_t n = b.particles.n_active();
@@ -480,8 +469,37 @@ void SphStage::write_summary_row() {
     for (std::size_t i = 0; i < n; ++i)
       if (kind[i] == Kind::fluid && !(x[dim * i] <= deposit)) beyond += m[i];
   }
-  summary_.add_row({loop_.time, static_cast<double>(loop_.step), loop_.dt, ke, front,
-                    std::sqrt(vmax2), static_cast<double>(count), deposit, beyond});
+  std::vector<double> row = {loop_.time, static_cast<double>(loop_.step), loop_.dt, ke, front,
+                             std::sqrt(vmax2), static_cast<double>(count), deposit, beyond};
+  if (Runout::applies(sets)) {
+    const RunoutMeasures r = runout.measure(sets);
+    row.insert(row.end(), {r.rear, r.runout_plus, r.runout_minus, r.moved_volume, r.mass_outside});
+  }
+  summary_.add_row(row);
+}
+
+std::vector<const ParticleSet*> SphStage::moving_sets() const {
+  std::vector<const ParticleSet*> sets;
+  for (const auto& b : bodies_) sets.push_back(&b.particles);
+  return sets;
+}
+
+std::string SphStage::runout_report() const {
+  const std::vector<const ParticleSet*> sets = moving_sets();
+  if (!Runout::applies(sets) || summary_.n_rows() == 0) return "";
+  const Runout runout(geometry_.domain.lower[0], geometry_.domain.upper[0], env_.dp,
+                      static_cast<int>(deposit_thickness_));
+  core::write_file_atomically(output_dir_ + "/sph/deposit_profile.csv",
+                              runout.deposit_profile_csv(sets));
+  const RunoutMeasures r = runout.measure(sets);
+  std::ostringstream m;
+  m.precision(4);
+  m << "runout from the toe: " << r.runout_plus << " m in +x, " << r.runout_minus
+    << " m in -x (deposit at least " << deposit_thickness_ << " particles thick); moved volume "
+    << r.moved_volume << (env_.dim == 2 ? " m3/m" : " m3") << "; "
+    << (r.mass > 0 ? 100 * r.mass_outside / r.mass : 0.0)
+    << " % of the mass outside the initial body (sph/summary.csv, sph/deposit_profile.csv)";
+  return m.str();
 }
 
 void SphStage::write_checkpoint_file() {
@@ -554,7 +572,12 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
   if (restart) {
     sort_and_search();  // the saved order is already cell-sorted: this rebuilds cells and lists
   } else {
-    for (auto& b : bodies_) b.module->initialize(b.particles);
+    for (auto& b : bodies_) {
+      b.module->initialize(b.particles);
+      if (b.particles.has(Field::initial_position))
+        std::copy_n(b.particles.data(Field::position), env_.dim * b.particles.size(),
+                    b.particles.data(Field::initial_position));
+    }
     for (auto& q : pairs_) q.interaction->initialize(bodies_[q.a].particles, bodies_[q.b].particles);
     sort_and_search();
     compute_forces();
@@ -643,6 +666,7 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
     write_checkpoint_file();
   summary_.flush();
   probes_->flush();
+  result.runout = runout_report();
 
   omp_set_num_threads(requested_threads);
   result.wall_seconds = seconds_since(t_loop);

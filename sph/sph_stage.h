@@ -37,6 +37,9 @@ struct StageResult {
   double bytes_per_particle = 0;
   double initial_dt = 0, min_dt = 0, max_dt = 0;  ///< [s]
   std::string termination = "end_time";          ///< end_time, max_steps, interrupted
+  /// The runout line of the end of the run (sph/runout.h), empty when no body carries initial
+  /// positions; sph/deposit_profile.csv is written with it.
+  std::string runout;
 };
 
 class SphStage {
@@ -100,6 +103,10 @@ class SphStage {
   void write_visual();
   void write_visual_body(std::size_t k);
   void write_summary_row();
+  /// Every body's particle set, in body order.
+  std::vector<const ParticleSet*> moving_sets() const;
+  /// Writes sph/deposit_profile.csv and returns the runout line (StageResult::runout).
+  std::string runout_report() const;
   void write_checkpoint_file();
   /// Calls the observer for every requested time the loop has reached.
   void notify_observer();
@@ -157,8 +164,6 @@ class SphStage {
   std::vector<Field> visual_fields_;
   bool visual_ids_ = true, visual_kinds_ = false, visual_walls_ = false;
   long deposit_thickness_ = 2;             ///< particles, for the deposit front of summary.csv
-  std::vector<std::size_t> column_count_;  ///< moving particles per column of width dp
-  std::vector<double> column_front_;       ///< largest x of each column's particles [m]
   core::TimeSeries summary_;
   std::vector<std::string> checkpoints_written_;
   double output_seconds_ = 0;

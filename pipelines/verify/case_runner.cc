@@ -59,6 +59,7 @@ SceneRun run_scene_case(const VerifyOptions& options, const std::string& scene_f
   run.output_dir = out.output_dir;
   run.threads = options.threads;
   run.progress = false;
+  run.plots = options.plots;
   const auto t0 = std::chrono::steady_clock::now();
   out.status = out.scene->run(run);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

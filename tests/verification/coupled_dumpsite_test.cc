@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -95,4 +96,29 @@ TEST(Dumpsite, TheDefaultRunTakesTheSiteFromItsFemStateToRestInOneRun) {
   EXPECT_NEAR(mass, 9875.0 * 1223.2, 1e-9 * mass);
   EXPECT_LT(west, 50.0 - 10.0);
   EXPECT_GT(east, 365.0 + 10.0);
+}
+
+TEST(SurveyDumpsite, TheFemStageMeshesTheSurveyProfileAndTheWasteKeepsItsArea) {
+  // survey-dumpsite.prm starts from the profile CSV: the fem stage meshes it under fem/, and the
+  // coupling seeds the waste with the mass of the area the profile encloses (meshes/sites/
+  // README.md: waste 9875 m2, foundation 6225 m2). Up to the mapping only, without the
+  // strength reduction: the runout is dumpsite.prm's.
+  const VerifyOptions options = geohazard::testing_support::verify_options("survey-dumpsite");
+  const SceneRun run = run_scene_case(options, "survey-dumpsite.prm",
+                                      {"scene.stages=fem, coupling",
+                                       "fem.factor_of_safety.enabled=false",
+                                       "coupling.trigger_fos_multiple=0", "coupling.at_rest_time=0"},
+                                      "run");
+  ASSERT_EQ(run.status, 0);
+  std::ifstream in(run.output_dir + "/run.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  const auto& fem = manifest["stages"]["fem"];
+  EXPECT_NEAR(fem["area [m^2]"].get<double>(), 9875.0 + 6225.0, 1e-9 * 16100.0);
+  // The CSV's 5 m cells times fem.mesh_size_factor = 2.
+  EXPECT_NEAR(fem["mesh from the survey profile"]["mesh size [m]"].get<double>(), 10.0, 1e-12);
+  EXPECT_TRUE(std::filesystem::is_regular_file(run.output_dir + "/fem/msw_dumpsite.geo"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(run.output_dir + "/fem/msw_dumpsite.msh"));
+  double mass = 0;
+  for (double m : run.scene->coupling_stage()->particles().mass) mass += m;
+  EXPECT_NEAR(mass, 9875.0 * 1223.2, 1e-9 * mass);
 }
