@@ -39,6 +39,8 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
   const double* x = ps.data(sph::Field::position);
   const double* v = ps.data(sph::Field::velocity);
   const double* s = ps.data(sph::Field::stress);
+  // The mapped stress is effective; a soil that carries pore pressure holds the total stress.
+  const double* u = ps.has(sph::Field::pore_pressure) ? ps.data(sph::Field::pore_pressure) : nullptr;
   const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
@@ -51,7 +53,8 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
     if (!(sv > 0)) continue;
     double own = 0;
     for (int k = 0; k < 4; ++k) {
-      const double drift = std::abs(s[6 * i + k] - seeded.stress[6 * p + k]) / sv;
+      const double effective = s[6 * i + k] + (u && k < 3 ? u[i] : 0.0);
+      const double drift = std::abs(effective - seeded.stress[6 * p + k]) / sv;
       own = std::max(own, drift);
       if (drift > out.stress_drift) {
         out.stress_drift = drift;

@@ -21,7 +21,8 @@ struct AtRestResult {
   double time = 0;            ///< settling time run [s]
   /// Largest |sigma(t) - sigma(0)| over the stress components, relative to the particle's own
   /// initial |sigma_v|, among particles deeper than three spacings below the top of their column
-  /// (the kernel is truncated above) [-].
+  /// (the kernel is truncated above) [-]; of the effective stress (sigma + u I where the soil
+  /// carries a pore pressure u), which the mapped state holds.
   double stress_drift = 0;
   double median_drift = 0;    ///< the median of the same per-particle drift [-]
   double speed_ratio = 0;     ///< largest speed at the end over sqrt(g H), H the body's height [-]

@@ -22,6 +22,7 @@
 #include "pipelines/hand_off.h"
 #include "pipelines/paraview_state.h"
 #include "sph/module.h"
+#include "sph/soil.h"
 #include "sph/sph_stage.h"
 
 
@@ -80,6 +81,7 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
       throw core::InputError(file, "sph.soil.initial_stress",
                              "with the coupling stage the soil starts from the mapped stress: set "
                              "sph.modules = soil and sph.soil.initial_stress = file");
+    sph::SoilModule::check_pore_pressure_keys(prm_);
     carried_laws_ = coupling_->carry_laws(prm_, scene_schema());
   } else if (has("sph")) {
     sph_ = std::make_unique<sph::SphStage>(prm_);

@@ -25,6 +25,7 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"wall_mirror", "-", 6, true, true},
     {"wall_image", "m", 0, true, true},
     {"initial_position", "m", 0, true, true},
+    {"pore_pressure", "Pa", 1, true, true},
 }};
 }  // namespace
 

@@ -36,6 +36,8 @@ enum class Field : int {
                   ///< wall line, -I behind a corner [-]
   wall_image,     ///< mirror image of a wall particle in the wall behind which it lies [m]
   initial_position,  ///< where the particle was at t = 0 [m], for the runout (sph/runout.h)
+  pore_pressure,  ///< pore pressure u carried by a soil particle [Pa], compression positive
+                  ///< (then Field::stress is the total stress sigma' - u I)
   count
 };
 

@@ -218,6 +218,15 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "volumetric strain of tension and apex returns (a cohesionless soil pulled apart) is "
              "kept as an opening that a later compression closes first, at the stress the "
              "return left, instead of loading the skeleton at once from a looser packing");
+  s.add_selection(section, "pore_pressure", "carried", "carried|dissipating|none",
+                  "pore pressure u of the particle file (dataset pore_pressure, the FEM state's, "
+                  "compression positive) with initial_stress = file: carried keeps each "
+                  "particle's u; dissipating lets it decay as exp(-t / pore_pressure_time), the "
+                  "load passing to the skeleton as it deforms; the momentum then takes the total "
+                  "stress sigma' - u I and the strength the effective stress; none drops it. A "
+                  "file without pore pressure (or all zero) is a dry soil whatever this says");
+  s.add_real(section, "pore_pressure_time", 0, 0, 1e12, "s",
+             "e-folding time tau of pore_pressure = dissipating");
   s.add_real(section, "strength_factor", 1, 0.1, 100, "-",
              "strength reduction factor F applied at t = 0 to every material (a failure "
              "trigger): c' / F and tan(phi') / F for peak and residual strength, the dilation "
@@ -229,6 +238,13 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "position of its name in this list (0 first); empty: one material, the keys of "
              "sph.soil");
   s.add_named_sections("sph.soil.materials", section, material_keys);
+}
+
+void SoilModule::check_pore_pressure_keys(const core::Parameters& prm) {
+  if (prm.text("sph.soil.pore_pressure") == "dissipating" &&
+      prm.real("sph.soil.pore_pressure_time") <= 0)
+    throw core::InputError(prm.source_file(), "sph.soil.pore_pressure_time",
+                           "pore_pressure = dissipating needs its e-folding time (> 0 s)");
 }
 
 std::vector<std::pair<std::string, double>> SoilModule::material_densities(
@@ -264,7 +280,19 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
     if (!in.has("stress"))
       throw core::InputError(initial_stress_file_, "stress",
                              "dataset 'stress' (6 values per soil particle) not found");
+    const std::string mode = prm.text("sph.soil.pore_pressure");
+    if (mode != "none" && in.has("pore_pressure")) {
+      for (double u : in.read_real("pore_pressure")) {
+        if (!std::isfinite(u))
+          throw core::InputError(initial_stress_file_, "pore_pressure", "holds a non-finite value");
+        pore_largest_ = std::max(pore_largest_, std::abs(u));
+      }
+      if (pore_largest_ > 0)
+        pore_ = mode == "dissipating" ? PorePressure::dissipating : PorePressure::carried;
+    }
   }
+  pore_time_ = prm.real("sph.soil.pore_pressure_time");
+  check_pore_pressure_keys(prm);
   alpha_pi_ = prm.real("sph.soil.alpha_pi");
   beta_pi_ = prm.real("sph.soil.beta_pi");
   artificial_stress_ = prm.boolean("sph.soil.artificial_stress");
@@ -278,6 +306,13 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
                                : Wall::no_slip;
   rough_ = wall == "rough";
   separation_ = prm.boolean("sph.soil.separation");
+  if (pore_ != PorePressure::none && (wall_ == Wall::friction || rough_))
+    throw core::InputError(file, "sph.soil.wall_condition",
+                           "the friction and rough walls take the total normal stress, so with the "
+                           "pore pressure of " + initial_stress_file_ + " (up to " +
+                               std::to_string(pore_largest_) +
+                               " Pa) they would hold too much: use no_slip or free_slip, or "
+                               "sph.soil.pore_pressure = none");
   xi_l_ = prm.real("sph.soil.local_damping");
   c_d_ = prm.real("sph.soil.viscous_damping");
 }
@@ -291,6 +326,7 @@ std::vector<Field> SoilModule::fields() const {
   f.push_back(Field::initial_position);
   if (kernel_correction_) f.push_back(Field::kernel_correction);
   if (separation_) f.push_back(Field::separation_strain);
+  if (pore_ != PorePressure::none) f.push_back(Field::pore_pressure);
   if (artificial_stress_) f.push_back(Field::artificial_stress);
   if (wall_ != Wall::no_slip) {
     f.push_back(Field::wall_image);
@@ -311,6 +347,22 @@ void SoilModule::initialize(ParticleSet& ps) {
   if (initial_stress_ == InitialStress::k0) set_k0_stress(ps);
   if (initial_stress_ == InitialStress::file) read_initial_stress(ps);
   warn_inadmissible_initial_stress(ps);
+  if (pore_ != PorePressure::none) {
+    // The file's stress is effective: the particles carry the total stress sigma' - u I.
+    read_pore_pressure(ps);
+    const double* u = ps.data(Field::pore_pressure);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) s[6 * i + c] -= u[i];
+    std::ostringstream m;
+    m << "sph.soil: the pore pressure of " << initial_stress_file_ << " (up to " << pore_largest_
+      << " Pa) is "
+      << (pore_ == PorePressure::carried
+              ? "carried with the particles"
+              : "dissipating as exp(-t / " + std::to_string(pore_time_) + " s)")
+      << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - u I, the "
+         "strength the effective stress";
+    core::Log::info(m.str());
+  }
   for (std::size_t i = 0; i < n; ++i)
     ps.data(Field::pressure)[i] = -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
 }
@@ -441,6 +493,22 @@ void SoilModule::read_initial_stress(ParticleSet& ps) const {
     }
 }
 
+void SoilModule::read_pore_pressure(ParticleSet& ps) const {
+  const std::vector<double> data = core::Hdf5Reader(initial_stress_file_).read_real("pore_pressure");
+  std::vector<std::pair<std::int32_t, std::size_t>> soil;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind()[i] == Kind::fluid) soil.emplace_back(ps.id()[i], i);
+  std::sort(soil.begin(), soil.end());
+  if (data.size() != soil.size()) {
+    std::ostringstream m;
+    m << "dataset 'pore_pressure' holds " << data.size() << " values; the scene has "
+      << soil.size() << " soil particles";
+    throw core::InputError(initial_stress_file_, "pore_pressure", m.str());
+  }
+  double* u = ps.data(Field::pore_pressure);
+  for (std::size_t k = 0; k < soil.size(); ++k) u[soil[k].second] = data[k];
+}
+
 void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   dt_ = dt;
   const std::size_t n = ps.n_active();
@@ -452,6 +520,8 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   double* eps_p = ps.data(Field::plastic_strain);
   double* eps_pv = ps.data(Field::volumetric_plastic_strain);
   double* gap = separation_ ? ps.data(Field::separation_strain) : nullptr;
+  double* u = pore_ != PorePressure::none ? ps.data(Field::pore_pressure) : nullptr;
+  const double decay = pore_ == PorePressure::dissipating ? std::exp(-dt / pore_time_) : 1.0;
   const std::int32_t* kind = ps.kind();
   const std::int32_t* material = ps.material();
   const SoilMaterial* table = materials_.data();
@@ -478,6 +548,10 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     materials::PlasticState state;
     const double* si = s + 6 * i;
     state.stress << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
+    // With pore pressure the particle holds the total stress; the law takes the effective one.
+    const double u_old = u ? u[i] : 0.0, u_new = u_old * decay;
+    if (u)
+      for (int a = 0; a < 3; ++a) state.stress(a, a) += u_old;
     state.eps_p = eps_p[i];
     state.eps_pv = eps_pv[i];
     const materials::Regime regime = table[material[i]].law.advance(state, d_eps, d_spin);
@@ -490,6 +564,10 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     so[3] = 0.5 * (t(0, 1) + t(1, 0));
     so[4] = dim == 3 ? 0.5 * (t(1, 2) + t(2, 1)) : 0.0;
     so[5] = dim == 3 ? 0.5 * (t(0, 2) + t(2, 0)) : 0.0;
+    if (u) {
+      for (int c = 0; c < 3; ++c) so[c] -= u_new;
+      u[i] = u_new;
+    }
     eps_p[i] = state.eps_p;
     eps_pv[i] = state.eps_pv;
   }
@@ -576,12 +654,17 @@ nlohmann::json SoilModule::report() const {
               {"artificial_stress_eta", as_eta_},
               {"kernel_correction", kernel_correction_},
               {"separation", separation_},
+              {"pore_pressure", pore_ == PorePressure::carried       ? "carried"
+                                : pore_ == PorePressure::dissipating ? "dissipating"
+                                                                     : "none (dry)"},
               {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
                                  : wall_ == Wall::no_slip ? (rough_ ? "rough" : "no_slip")
                                                           : "friction"},
               {"local_damping xi_l", xi_l_},
               {"viscous_damping C_d [1/s]", c_d_},
               {"most plastic updates in one step", plastic_updates_}});
+  if (pore_ != PorePressure::none) out["largest initial pore pressure [Pa]"] = pore_largest_;
+  if (pore_ == PorePressure::dissipating) out["pore_pressure_time tau [s]"] = pore_time_;
   if (initial_yield_excess_ > -1e300)
     out["initial stress: largest yield function f / (|tr sigma| + sqrt(J2) + c)"] =
         initial_yield_excess_;

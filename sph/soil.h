@@ -47,6 +47,9 @@ class SoilModule : public Module {
 
   /// Names and densities [kg/m3] of the materials of sph.soil, in material-index order (the
   /// particle sources are filled with them before the module is built).
+  /// The keys of the pore pressure rule that can be checked without the particle file (a
+  /// coupled scene builds the module only after the coupling stage); throws InputError.
+  static void check_pore_pressure_keys(const core::Parameters& prm);
   static std::vector<std::pair<std::string, double>> material_densities(const core::Parameters& prm);
 
   static void declare_parameters(core::ParameterSchema& schema);
@@ -98,6 +101,8 @@ class SoilModule : public Module {
   void momentum_with(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
   void compute_artificial_stress(ParticleSet& particles);
   void read_initial_stress(ParticleSet& particles) const;
+  /// Field::pore_pressure from the file's dataset pore_pressure (soil particles in id order).
+  void read_pore_pressure(ParticleSet& particles) const;
   /// Sets the K0 stress from the weight of the soil above each particle in its column of width
   /// dp: sigma_v = -g (sum_j above m_j + m_i / 2) / dp^(dim-1), sigma_h = K0 sigma_v with the
   /// K0 of the particle's material (stacked layers of different densities, sloping surfaces).
@@ -125,6 +130,12 @@ class SoilModule : public Module {
   /// sph.soil.separation: tension and apex returns open the skeleton (Field::separation_strain),
   /// and a later compression closes the opening before the soil carries stress again.
   bool separation_ = false;
+  /// Pore pressure of the particle file, carried with the particles: Field::stress is then the
+  /// total stress and the law acts on sigma + u I (sph.soil.pore_pressure).
+  enum class PorePressure { none, carried, dissipating };
+  PorePressure pore_ = PorePressure::none;
+  double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
+  double pore_largest_ = 0;      ///< largest |u| of the file [Pa]
   double xi_l_;                  ///< local damping coefficient xi_l [-]
   double c_d_;                   ///< viscous damping coefficient C_d [1/s]
   double dt_ = 0;                ///< time step of the current step (friction limiter) [s]

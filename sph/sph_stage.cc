@@ -31,7 +31,7 @@ double seconds_since(Clock::time_point t0) {
 
 const char* const visual_field_options =
     "velocity|pressure|density|mass|acceleration|density_rate|stress|plastic_strain|"
-    "volumetric_plastic_strain|separation_strain|id|kind|material";
+    "volumetric_plastic_strain|separation_strain|pore_pressure|id|kind|material";
 
 std::string field_label(Field f) {
   return std::string(field_info(f).name) + " [" + field_info(f).unit + "]";
