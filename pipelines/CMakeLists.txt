@@ -25,6 +25,7 @@ add_library(geohazard_pipelines
   scene.cc
   hand_off.cc
   paraview_state.cc
+  plot_script.cc
   verify/verification.cc
   verify/case_runner.cc
   verify/coupled_column.cc

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -21,6 +20,7 @@
 #include "fem_init/fem_stage.h"
 #include "pipelines/hand_off.h"
 #include "pipelines/paraview_state.h"
+#include "pipelines/plot_script.h"
 #include "sph/module.h"
 #include "sph/soil.h"
 #include "sph/sph_stage.h"
@@ -177,24 +177,6 @@ nlohmann::ordered_json file_record(const std::string& path, const std::string& d
   const fs::path rel = fs::path(path).lexically_normal().lexically_relative(fs::path(dir).lexically_normal());
   const bool inside = !rel.empty() && *rel.begin() != "..";
   return {{"file", inside ? rel.string() : path}, {"sha256", core::sha256_file(path)}};
-}
-
-#ifndef GEOHAZARD_PYTHON
-#define GEOHAZARD_PYTHON "python3"
-#endif
-#ifndef GEOHAZARD_SOURCE_DIR
-#define GEOHAZARD_SOURCE_DIR "."
-#endif
-
-/// The run's plots (scripts/plot_run.py: runout and kinetic energy against time, the deposit
-/// over the initial profile, as PNG under sph/); a missing python or matplotlib is a warning.
-void plot_run(const std::string& dir) {
-  const std::string script = std::string(GEOHAZARD_SOURCE_DIR) + "/scripts/plot_run.py";
-  const char* env_python = std::getenv("GEOHAZARD_PYTHON");
-  const std::string python = env_python ? env_python : GEOHAZARD_PYTHON;
-  const std::string cmd = python + " \"" + script + "\" \"" + dir + "\"";
-  if (std::system(cmd.c_str()) != 0)
-    core::Log::warning("plotting failed (python3 with matplotlib needed): " + cmd);
 }
 
 /// The record of a stage that a rerun (--from) did not run again: the record of the run.json
@@ -466,7 +448,7 @@ int Scene::run(const RunOptions& options) {
   }
   if (status == core::exit_ok && !runout_line.empty()) {
     core::Log::info(runout_line);
-    if (options.plots) plot_run(dir);
+    if (options.plots) run_plot_script("plot_run.py", dir);
   }
   if (status == core::exit_ok && fem_)
     core::Log::info("ParaView files: " + (fs::absolute(dir) / "fem" / "fem.pvd").string());

@@ -6,10 +6,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
-
-#ifndef GEOHAZARD_PYTHON
-#define GEOHAZARD_PYTHON "python3"
-#endif
+#include "pipelines/plot_script.h"
 
 namespace geohazard::pipelines {
 
@@ -97,15 +94,7 @@ int run_verification(const std::string& name, const VerifyOptions& options) {
     for (const auto& c : verification_cases()) names += " " + c.name;
     throw core::InputError("verify: unknown case '" + name + "'; cases are:" + names + " all");
   }
-  if (options.plots) {
-    const std::string script =
-        std::string(GEOHAZARD_SOURCE_DIR) + "/scripts/plot_verification.py";
-    const char* env_python = std::getenv("GEOHAZARD_PYTHON");
-    const std::string python = env_python ? env_python : GEOHAZARD_PYTHON;
-    const std::string cmd = python + " \"" + script + "\" \"" + options.output_dir + "\"";
-    if (std::system(cmd.c_str()) != 0)
-      core::Log::warning("plotting failed (python3 with matplotlib needed): " + cmd);
-  }
+  if (options.plots) run_plot_script("plot_verification.py", options.output_dir);
   return status;
 }
 
