@@ -18,7 +18,9 @@ nlohmann::ordered_json AtRestResult::record() const {
           {"median stress drift / |sigma_v| (below 3 dp)", median_drift},
           {"at particle", particle},
           {"its position [m]", {x, y}},
+          {"largest effective stress drift / |sigma'_v| (below 3 dp)", effective_drift},
           {"largest speed / sqrt(g H)", speed_ratio},
+          {"largest water speed / sqrt(g H)", water_speed_ratio},
           {"largest displacement [m]", max_displacement}};
 }
 
@@ -49,12 +51,16 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
     out.speed_ratio = std::max(out.speed_ratio, std::hypot(v[2 * i], v[2 * i + 1]) / scale);
     out.max_displacement = std::max(out.max_displacement, std::hypot(x[2 * i] - x0, x[2 * i + 1] - y0));
     if (top.at(std::lround(x0 / dp - 0.5)) - y0 < 3 * dp * (1 - 1e-9)) continue;
-    const double sv = std::abs(seeded.stress[6 * p + 1]);
+    const double u0 = seeded.pore_pressure.empty() ? 0.0 : seeded.pore_pressure[p];
+    const double sv = std::abs(seeded.stress[6 * p + 1] - u0);
+    const double sv_eff = std::abs(seeded.stress[6 * p + 1]);
     if (!(sv > 0)) continue;
     double own = 0;
     for (int k = 0; k < 4; ++k) {
       const double effective = s[6 * i + k] + (u && k < 3 ? u[i] : 0.0);
-      const double drift = std::abs(effective - seeded.stress[6 * p + k]) / sv;
+      const double change = std::abs(effective - seeded.stress[6 * p + k]);
+      const double drift = change / sv;
+      if (sv_eff > 0) out.effective_drift = std::max(out.effective_drift, change / sv_eff);
       own = std::max(own, drift);
       if (drift > out.stress_drift) {
         out.stress_drift = drift;
@@ -69,6 +75,22 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
     std::nth_element(drifts.begin(), drifts.begin() + drifts.size() / 2, drifts.end());
     out.median_drift = drifts[drifts.size() / 2];
   }
+  return out;
+}
+
+double water_speed_ratio(const SeededParticles& seeded, const sph::ParticleSet& ps, double dp,
+                         double g) {
+  double bottom = 1e300, highest = -1e300;
+  for (std::size_t p = 0; p < seeded.size(); ++p) {
+    bottom = std::min(bottom, seeded.position[2 * p + 1]);
+    highest = std::max(highest, seeded.position[2 * p + 1]);
+  }
+  const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
+  const double* v = ps.data(sph::Field::velocity);
+  double out = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i)
+    if (ps.kind()[i] == sph::Kind::fluid)
+      out = std::max(out, std::hypot(v[2 * i], v[2 * i + 1]) / scale);
   return out;
 }
 
@@ -95,6 +117,10 @@ AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles&
 
   AtRestResult out = measure_at_rest(seeded, stage.particles(), prm.real("sph.dp"),
                                      prm.real("sph.gravity"));
+  for (std::size_t k = 1; k < stage.n_bodies(); ++k)
+    if (stage.body_name(k) == "water")
+      out.water_speed_ratio = water_speed_ratio(seeded, stage.particles(k), prm.real("sph.dp"),
+                                                prm.real("sph.gravity"));
   out.time = time;
   return out;
 }

@@ -33,7 +33,8 @@ void CouplingStage::declare_parameters(core::ParameterSchema& s) {
   s.add_real("coupling", "at_rest_damping", 0, 0, 1e6, "1/s",
              "viscous damping C_d during the at-rest check; 0 keeps sph.soil.viscous_damping");
   s.add_real("coupling", "at_rest_limit", 0.02, 0, 10, "-",
-             "largest stress drift relative to the local |sigma_v| (below three spacings) that "
+             "largest drift of the effective stress relative to the local total |sigma_v| "
+             "(the weight, pore water and free water it carries; below three spacings) that "
              "passes the at-rest check");
   s.add_real("coupling", "trigger_fos_multiple", 0, 0, 100, "-",
              "failure trigger from the FEM factor of safety: > 0 divides the strength of the "

@@ -7,6 +7,7 @@ add_library(geohazard_fem_init
   seepage.cc
   fem_output.cc
   fem_state.cc
+  water_load.cc
   fem_stage.cc
 )
 geohazard_target_options(geohazard_fem_init)

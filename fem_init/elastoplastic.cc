@@ -1,6 +1,7 @@
 #include "fem_init/elastoplastic.h"
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -15,6 +16,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "fem_init/water_load.h"
 
 namespace geohazard::fem_init {
 
@@ -136,6 +138,9 @@ double ElastoPlasticLoading::assemble(double load, bool with_matrix) {
   // Per shape function: engineering strain (xx, yy, 2 xy) and C e_j.
   std::vector<Eigen::Vector3d> e(n_dofs), ce(n_dofs);
   const double g = settings_.gravity;
+  FEFaceValues<2> face_values(fe, QGauss<1>(fe.degree + 1),
+                              update_values | update_normal_vectors | update_quadrature_points |
+                                  update_JxW_values);
   if (with_matrix) matrix_ = 0;
   residual_ = 0;
   for (const auto& cell : dof_.active_cell_iterators()) {
@@ -162,6 +167,9 @@ double ElastoPlasticLoading::assemble(double load, bool with_matrix) {
       for (unsigned i = 0; i < n_dofs; ++i)
         for (unsigned j = 0; j < n_dofs; ++j) cell_matrix(i, j) += e[i].dot(ce[j]) * w;
     }
+    // The water on the ground rises with the load factor, like the weight.
+    add_water_load(cell, face_values, settings_.water_load_ids, settings_.water_density * g, load,
+                   cell_rhs);
     cell->get_dof_indices(dof_indices);
     if (with_matrix)
       constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices, matrix_,

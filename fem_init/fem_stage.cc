@@ -141,6 +141,9 @@ FemStage::FemStage(const core::Parameters& prm) : impl_(std::make_unique<Impl>()
                                  " has no properties");
   for (const auto& [name, support] : m.settings.supports)
     m.supports[m.mesh.boundary_id(name, m.settings.scene_file, "fem.boundaries")] = support;
+  for (const auto& [name, level] : m.settings.water_loads)
+    m.settings.water_load_ids[m.mesh.boundary_id(name, m.settings.scene_file, "fem.water_loads")] =
+        level;
   for (const auto& [name, b] : m.settings.seepage.boundaries) {
     const unsigned id = m.mesh.boundary_id(name, m.settings.scene_file, "fem.seepage.boundaries");
     m.hydraulic[id] = b;

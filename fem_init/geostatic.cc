@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "fem_init/elastoplastic.h"
+#include "fem_init/water_load.h"
 
 namespace geohazard::fem_init {
 
@@ -187,6 +188,9 @@ void Geostatic::assemble_system() {
   std::vector<Tensor<1, 2>> phi(n_dofs);
   const FEValuesExtractors::Vector u(0);
   const double g = settings_.gravity;
+  FEFaceValues<2> face_values(fe_, QGauss<1>(settings_.degree + 1),
+                              update_values | update_normal_vectors | update_quadrature_points |
+                                  update_JxW_values);
 
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
@@ -214,6 +218,8 @@ void Geostatic::assemble_system() {
     }
     for (unsigned i = 0; i < n_dofs; ++i)
       for (unsigned j = i + 1; j < n_dofs; ++j) cell_matrix(i, j) = cell_matrix(j, i);
+    add_water_load(cell, face_values, settings_.water_load_ids, settings_.water_density * g, 1.0,
+                   cell_rhs);
     cell->get_dof_indices(dof_indices);
     constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices, system_matrix_,
                                             system_rhs_);
@@ -379,6 +385,26 @@ void Geostatic::k0_procedure() {
   FEValues<2> fv(fe_, quadrature_, update_quadrature_points);
   const unsigned n_q = quadrature_.size();
   const double g = settings_.gravity;
+  // Free water on the level ground surface (fem.water_loads on a curve of it) adds its weight.
+  double water_above = 0;
+  if (!settings_.water_load_ids.empty() && !bands.empty()) {
+    const double surface = top[bands.front()];
+    const FE_Q<2> linear(1);
+    FEFaceValues<2> ffv(linear, QGauss<1>(1), update_normal_vectors | update_quadrature_points);
+    double level = -1e300;
+    for (const auto& cell : tria_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (unsigned f = 0; f < cell->n_faces(); ++f) {
+        if (!cell->face(f)->at_boundary()) continue;
+        const auto it = settings_.water_load_ids.find(cell->face(f)->boundary_id());
+        if (it == settings_.water_load_ids.end()) continue;
+        ffv.reinit(cell, f);
+        if (ffv.normal_vector(0)[1] > 1e-6) level = std::max(level, it->second);
+      }
+    }
+    level = Utilities::MPI::max(level, comm_);
+    water_above = settings_.water_density * g * std::max(0.0, level - surface);
+  }
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
     fv.reinit(cell);
@@ -387,7 +413,7 @@ void Geostatic::k0_procedure() {
     for (unsigned q = 0; q < n_q; ++q) {
       const double y = fv.quadrature_point(q)[1];
       // Total vertical stress: the weight of the bands above y [Pa], compression negative.
-      double overburden = 0;
+      double overburden = water_above;
       for (unsigned id : bands)
         overburden += material(id).rho * g * std::max(0.0, top[id] - std::max(y, bottom[id]));
       const double sv = -overburden + pore_pressure_[base + q];

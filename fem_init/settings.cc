@@ -34,6 +34,12 @@ void declare_parameters(core::ParameterSchema& s) {
   s.add_text("fem", "boundaries", "",
              "support of each physical curve: 'name: fixed|roller_x|roller_y|free; ...' "
              "(roller_x holds u_x, roller_y holds u_y); unnamed curves are free");
+  s.add_text("fem", "water_loads", "",
+             "free water standing on the ground (a reservoir, a pond, ponded leachate): 'name: "
+             "level Z; ...' loads each named physical curve with the water pressure rho_w g (Z - "
+             "y) where it lies below the level Z [m], normal to it (the total traction -p n; "
+             "rho_w is fem.pore_pressure.water_density); give the pore pressure of the same level "
+             "so that the effective traction under the water vanishes");
   s.add_selection("fem.geostatic", "method", "gravity", "gravity|k0",
                   "initial stress: elastic gravity loading, or the K0 procedure (level ground)");
   s.add_selection("fem.pore_pressure", "model", "none", "none|hydrostatic|seepage",
@@ -262,6 +268,16 @@ FemSettings read_settings(const core::Parameters& prm) {
       throw core::InputError(file, "fem.boundaries", "boundary '" + name + "': unknown support '" +
                                                          body + "' (fixed, roller_x, roller_y, free)");
     s.supports[name] = support;
+  }
+
+  for (const auto& [name, body] : named_items(file, "fem.water_loads", prm.text("fem.water_loads"))) {
+    std::vector<std::string> w;
+    for (const auto& x : core::split_trimmed(body, ' '))
+      if (!x.empty()) w.push_back(x);
+    if (w.size() != 2 || w[0] != "level")
+      throw core::InputError(file, "fem.water_loads", "boundary '" + name + "': '" + body +
+                                                          "' is not 'level Z'");
+    s.water_loads[name] = number(file, "fem.water_loads", "boundary '" + name + "', level", w[1]);
   }
 
   s.method = prm.text("fem.geostatic.method") == "k0" ? GeostaticMethod::k0 : GeostaticMethod::gravity;

@@ -122,6 +122,10 @@ struct FemSettings {
   double water_density = 1000.0;  ///< [kg/m^3]
   std::vector<MaterialProperties> materials;
   std::map<std::string, Support> supports;  ///< boundary name -> support
+  /// fem.water_loads: boundary name -> level Z of the free water on it [m] (fem_init/water_load.h)
+  std::map<std::string, double> water_loads;
+  /// The same by boundary id of the mesh, set by the fem stage when it has read the mesh.
+  std::map<unsigned, double> water_load_ids;
   GeostaticMethod method = GeostaticMethod::gravity;
   PorePressureModel pore_pressure = PorePressureModel::none;
   double water_table = 0;          ///< z_w of the hydrostatic model [m]

@@ -81,6 +81,13 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
       throw core::InputError(file, "sph.soil.initial_stress",
                              "with the coupling stage the soil starts from the mapped stress: set "
                              "sph.modules = soil and sph.soil.initial_stress = file");
+    // The particle file fills the first body (sph/bodies.cc); free water beside the mapped soil
+    // (a pond, a reservoir) is a water body from the geometry's sources.
+    if (modules.front() != "soil")
+      throw core::InputError(file, "sph.modules",
+                             "with the coupling stage the soil body takes the mapped particles "
+                             "and comes first: sph.modules = soil" +
+                                 std::string(modules.size() > 1 ? ", ..." : ""));
     sph::SoilModule::check_pore_pressure_keys(prm_);
     carried_laws_ = coupling_->carry_laws(prm_, scene_schema());
   } else if (has("sph")) {
@@ -107,7 +114,13 @@ std::string Scene::describe() const {
     out << "\n  particles: on the lattice of dp = " << prm_.text("sph.dp")
         << " m, written to coupling/particles_t0.h5\n";
   }
-  if (sph_after_coupling_) out << "stage sph\n  modules: soil, from the coupling's particles\n";
+  if (sph_after_coupling_) {
+    out << "stage sph\n  modules: soil, from the coupling's particles";
+    const auto modules = prm_.list("sph.modules");
+    for (std::size_t k = 1; k < modules.size(); ++k)
+      out << "; " << modules[k] << ", from geometry.fluid and fluid_polygons";
+    out << '\n';
+  }
   if (sph_) {
     out << "stage sph\n  modules:";
     for (const auto& m : sph_->modules()) out << ' ' << m;
@@ -211,10 +224,13 @@ int Scene::check_at_rest(const std::string& dir, nlohmann::ordered_json& record)
   record["at rest"] = rest;
   std::ostringstream m;
   m << "coupling: after " << time << " s at rest the stress drifted by " << 100 * r.stress_drift
-    << " % of the local vertical stress (limit " << 100 * limit << " %) at particle "
+    << " % of the local total vertical stress (limit " << 100 * limit << " %) at particle "
     << r.particle << " (" << r.x << ", " << r.y << " m); largest speed " << r.speed_ratio
     << " sqrt(g H), largest displacement " << r.max_displacement << " m; median drift "
     << 100 * r.median_drift << " %";
+  if (r.effective_drift > r.stress_drift * (1 + 1e-9))
+    m << "; " << 100 * r.effective_drift << " % of the local effective vertical stress";
+  if (r.water_speed_ratio > 0) m << "; largest water speed " << r.water_speed_ratio << " sqrt(g H)";
   if (passed) {
     core::Log::info(m.str());
     return core::exit_ok;

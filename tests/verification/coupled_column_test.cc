@@ -116,6 +116,64 @@ TEST(CoupledColumn, AWetColumnCarriesItsPorePressureAndStaysAtRest) {
   EXPECT_GT(at_rest(dry)["largest displacement [m]"].get<double>(), 5e-3);
 }
 
+TEST(CoupledColumn, ASubmergedColumnUnderAWaterBodyStaysAtRest) {
+  // The column under 4 m of free water (a reservoir over level ground): the FEM state with the
+  // water table and the free water level at 14 m and the water's load on the top
+  // (fem.water_loads), the soil body from the mapped particles with its pore pressure, and the
+  // free water as a second body (sph.modules = soil, water) from a box over the column. The
+  // water:soil interaction carries the water's weight onto the soil, so the state stays.
+  const VerifyOptions options =
+      geohazard::testing_support::verify_options("coupled-k0-column-submerged");
+  const std::vector<std::string> submerged = {
+      "fem.pore_pressure.model=hydrostatic", "fem.pore_pressure.water_table=14",
+      "fem.water_loads=top: level 14",       "geometry.tank=0,0,1,15",
+      "coupling.at_rest_time=1",             "sph.end_time=0.01"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), submerged.begin(), submerged.end());
+    return more;
+  };
+  auto at_rest = [](const SceneRun& run) {
+    std::ifstream in(run.output_dir + "/run.json");
+    return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];
+  };
+  const SceneRun water = run_scene_case(
+      options, "coupled-k0-column.prm",
+      with({"sph.modules=soil, water", "geometry.fluid=0,10,1,14", "geometry.fluid_materials=water"}),
+      "water");
+  ASSERT_EQ(water.status, 0);
+  ASSERT_EQ(water.scene->sph_stage()->n_bodies(), 2u);
+  const auto rest = at_rest(water);
+  // Measured: 1.08 % of the local total sigma_v (target 2 %; the water:soil interface's error
+  // of about 2 % of the water load, as in the water-on-soil case), 7.1 % of the buoyant
+  // effective sigma'_v, 0.9 mm of settlement, the water at 5e-4 sqrt(g H).
+  const double drift = rest["largest stress drift / |sigma_v| (below 3 dp)"].get<double>();
+  EXPECT_GT(drift, 0.0);
+  EXPECT_LT(drift, 0.02);
+  EXPECT_GT(rest["largest effective stress drift / |sigma'_v| (below 3 dp)"].get<double>(), drift);
+  EXPECT_LT(rest["largest displacement [m]"].get<double>(), 2e-3);
+  EXPECT_GT(rest["largest water speed / sqrt(g H)"].get<double>(), 0.0);
+  EXPECT_LT(rest["largest water speed / sqrt(g H)"].get<double>(), 1e-2);
+  // Without the water body the same state has nothing to hold its surface down: 71 % drift
+  // and 29 mm of heave in the same second.
+  const SceneRun bare = run_scene_case(options, "coupled-k0-column.prm", with({}), "no-water");
+  ASSERT_EQ(bare.status, 0);
+  EXPECT_GT(at_rest(bare)["largest stress drift / |sigma_v| (below 3 dp)"].get<double>(), 0.2);
+  EXPECT_GT(at_rest(bare)["largest displacement [m]"].get<double>(), 1e-2);
+}
+
+TEST(CoupledColumn, TheSoilBodyTakesTheMappedParticlesAndComesFirst) {
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-order");
+  try {
+    run_scene_case(options, "coupled-k0-column.prm",
+                   {"sph.modules=water, soil", "geometry.tank=0,0,1,15", "geometry.fluid=0,10,1,14",
+                    "geometry.fluid_materials=water", "sph.end_time=0.01"},
+                   "order");
+    ADD_FAILURE() << "no error";
+  } catch (const geohazard::core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sph.modules = soil"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CoupledColumn, APorePressureRuleThatCannotHoldIsAnInputErrorNamingTheKey) {
   // The time of the rule is checked with the scene; the walls when the SPH stage is built from
   // the mapped file, whose pore pressure decides whether they can take it.
