@@ -103,6 +103,7 @@ AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles&
   prm.set("sph.end_time", t.str());
   prm.set("sph.max_steps", "0");
   prm.set("sph.soil.strength_factor", "1");
+  prm.set("sph.soil.residual_zone", "none");
   if (damping > 0) {
     c.precision(17);
     c << damping;

@@ -48,8 +48,8 @@ double water_speed_ratio(const SeededParticles& seeded, const sph::ParticleSet& 
                          double g);
 
 /// Runs the mapped particles (the scene's particle file, already written) for time [s] in SPH
-/// with strength_factor 1 and viscous damping C_d [1/s] (0 keeps the scene's), writing its files
-/// to output_dir (its own sph/ below). prm is the scene with geometry.particle_file set.
+/// with strength_factor 1, no residual zone and viscous damping C_d [1/s] (0 keeps the
+/// scene's), writing its files to output_dir (its own sph/ below). prm is the scene with geometry.particle_file set.
 AtRestResult check_at_rest(const core::Parameters& prm, const SeededParticles& seeded,
                            const std::string& output_dir, double time, double damping);
 

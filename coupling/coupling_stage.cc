@@ -139,8 +139,8 @@ std::vector<std::string> CouplingStage::carry_laws(core::Parameters& prm,
                                "is " + given + ", but fem.materials gives '" + name + "' " + key +
                                    " = " + value +
                                    ": with the coupling stage a moving material keeps its FEM "
-                                   "law; remove the key (the failure trigger is "
-                                   "sph.soil.strength_factor)");
+                                   "law; remove the key (the failure triggers are "
+                                   "sph.soil.strength_factor and residual_zone)");
       prm.set(path, value);
       line << ' ' << key << " = " << value;
     }
@@ -252,6 +252,7 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     out.write("stress", particles_.stress);
     out.write("mass", particles_.mass);
     if (!particles_.pore_pressure.empty()) out.write("pore_pressure", particles_.pore_pressure);
+    if (!particles_.plastic_strain.empty()) out.write("plastic_strain", particles_.plastic_strain);
     out.attribute("source", state_file);
     // What the SPH stage takes from the coupling besides the particles: a rerun from it
     // (`geohazard run --from sph`) reads them back with restore().
@@ -278,6 +279,8 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
       {"FEM material id [-]", 1, nullptr, particles_.fem_material.data()}};
   if (!particles_.pore_pressure.empty())
     fields.push_back({"pore pressure [Pa]", 1, particles_.pore_pressure.data(), nullptr});
+  if (!particles_.plastic_strain.empty())
+    fields.push_back({"FEM plastic strain [-]", 1, particles_.plastic_strain.data(), nullptr});
   core::write_vtp(output_dir + "/coupling/particles_t0.vtp", 2, particles_.size(),
                   particles_.position.data(), fields);
   std::ostringstream m;

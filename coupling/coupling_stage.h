@@ -1,8 +1,9 @@
 #pragma once
 /// The coupling stage: seeds SPH particles in the FEM state's cells of the moving materials and
 /// maps the fields onto them (coupling/seeding.h), then writes the particle file the SPH stage
-/// starts from (coupling/particles_t0.h5: position, material, stress, mass, pore_pressure) and
-/// its ParaView view (coupling/particles_t0.vtp). Reads only fem/fem_state.h5 and the scene.
+/// starts from (coupling/particles_t0.h5: position, material, stress, mass, pore_pressure,
+/// plastic_strain) and its ParaView view (coupling/particles_t0.vtp). Reads only
+/// fem/fem_state.h5 and the scene.
 /// Root attributes of the particle file: "source" (the FEM state), "scene keys" (JSON of the
 /// keys it is made from, pipelines/hand_off.h), "strength factor" (the trigger's, 0: the
 /// scene's own) and "ground lines" (as geometry.wall_lines).

@@ -189,6 +189,7 @@ SeededParticles seed_particles(const fem_init::FemState& s, const SeedOptions& o
   const bool with_pore = s.pore_pressure.size() == s.n_cells * s.points_per_cell;
   std::vector<std::pair<const std::vector<double>*, int>> fields = {{&s.stress_eff, 4}};
   if (with_pore) fields.emplace_back(&s.pore_pressure, 1);
+  const bool with_plastic = s.plastic_strain.size() == s.n_cells * s.points_per_cell;
   std::map<long, CellFit> fits;  // built for the cells that hold a particle
   long i0[2], i1[2];
   for (int d = 0; d < 2; ++d) {
@@ -212,6 +213,17 @@ SeededParticles seed_particles(const fem_init::FemState& s, const SeedOptions& o
       out.stress.insert(out.stress.end(),
                         {f.value(0, x, y), f.value(1, x, y), f.value(2, x, y), f.value(3, x, y), 0.0, 0.0});
       if (with_pore) out.pore_pressure.push_back(f.value(4, x, y));
+      if (with_plastic) {
+        // The cell's mean: the zone of plastic cells stays sharp, and a fit of a field that is
+        // zero at most points cannot turn negative.
+        double sum = 0, area = 0;
+        for (std::size_t q = 0; q < s.points_per_cell; ++q) {
+          const std::size_t k = s.points_per_cell * static_cast<std::size_t>(c) + q;
+          sum += s.plastic_strain[k] * s.weight[k];
+          area += s.weight[k];
+        }
+        out.plastic_strain.push_back(area > 0 ? sum / area : 0.0);
+      }
     }
   // Each material's FEM mass shared by its particles.
   std::map<int, std::size_t> count;

@@ -46,6 +46,9 @@ struct SeededParticles {
   std::vector<std::int32_t> fem_material; ///< FEM material id
   std::vector<double> stress;             ///< xx, yy, zz, xy, yz, xz per particle [Pa], tension +
   std::vector<double> pore_pressure;      ///< one per particle, if the state has it [Pa]
+  /// Equivalent plastic strain of the FEM state, the mean of the particle's cell (so the
+  /// plastic zone keeps the cells' outline), if the state has it (elasto-plastic) [-].
+  std::vector<double> plastic_strain;
   std::vector<double> mass;               ///< per metre of thickness [kg/m]
   /// Per moving FEM material: the FEM mass (density times the area of its cells) [kg/m].
   std::map<int, double> fem_mass;

@@ -64,7 +64,11 @@ def main():
     ax.set_ylabel("runout from the toe [m]")
     ax.legend()
     ax.grid(alpha=0.3)
-    ke.plot(t, column(summary, "kinetic energy"), color="k")
+    ke.plot(t, column(summary, "kinetic energy ["), color="k", label="all bodies")
+    runout_ke = [name for name in summary if name.startswith("kinetic energy of the runout")]
+    if runout_ke:
+        ke.plot(t, summary[runout_ke[0]], "--", color="tab:brown", label="runout bodies (soil)")
+        ke.legend()
     ke.set_xlabel("time [s]")
     ke.set_ylabel("kinetic energy [J/m]")
     ke.grid(alpha=0.3)

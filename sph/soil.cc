@@ -231,6 +231,14 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "strength reduction factor F applied at t = 0 to every material (a failure "
              "trigger): c' / F and tan(phi') / F for peak and residual strength, the dilation "
              "angle capped at the reduced friction angle");
+  s.add_selection(section, "residual_zone", "none", "none|all|plastic|saturated",
+                  "failure trigger: the particles that start at their residual strength, fully "
+                  "softened (their accumulated plastic strain set to the end of the softening: "
+                  "softening_strain for linear, 30 times it for exponential), among the "
+                  "materials with softening (the others keep their strength): none; all; plastic "
+                  "(those whose FEM cell yielded: plastic_strain > 0 in the particle file); "
+                  "saturated (those with a pore pressure u > 0 in the particle file, below the "
+                  "phreatic surface: a liquefied fill)");
   s.add_text(section, "materials", "",
              "names of the soil materials of the body (comma list: waste, cover, ...); each has "
              "a section sph.soil.NAME with the law keys (density to wall_friction_angle), which "
@@ -263,6 +271,11 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
     materials_.push_back(read_material(prm, name, sec));
     c_p_ = std::max(c_p_, materials_.back().c_p);
   }
+  const std::string zone = prm.text("sph.soil.residual_zone");
+  residual_zone_ = zone == "all"         ? ResidualZone::all
+                   : zone == "plastic"   ? ResidualZone::plastic
+                   : zone == "saturated" ? ResidualZone::saturated
+                                         : ResidualZone::none;
   const std::string init = prm.text("sph.soil.initial_stress");
   initial_stress_ = init == "zero"   ? InitialStress::zero
                     : init == "file" ? InitialStress::file
@@ -363,6 +376,7 @@ void SoilModule::initialize(ParticleSet& ps) {
          "strength the effective stress";
     core::Log::info(m.str());
   }
+  soften_residual_zone(ps);
   for (std::size_t i = 0; i < n; ++i)
     ps.data(Field::pressure)[i] = -(s[6 * i] + s[6 * i + 1] + s[6 * i + 2]) / 3.0;
 }
@@ -493,20 +507,80 @@ void SoilModule::read_initial_stress(ParticleSet& ps) const {
     }
 }
 
-void SoilModule::read_pore_pressure(ParticleSet& ps) const {
-  const std::vector<double> data = core::Hdf5Reader(initial_stress_file_).read_real("pore_pressure");
+std::vector<double> SoilModule::read_particle_values(const ParticleSet& ps,
+                                                     const std::string& dataset) const {
+  const std::vector<double> data = core::Hdf5Reader(initial_stress_file_).read_real(dataset);
   std::vector<std::pair<std::int32_t, std::size_t>> soil;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.kind()[i] == Kind::fluid) soil.emplace_back(ps.id()[i], i);
   std::sort(soil.begin(), soil.end());
   if (data.size() != soil.size()) {
     std::ostringstream m;
-    m << "dataset 'pore_pressure' holds " << data.size() << " values; the scene has "
+    m << "dataset '" << dataset << "' holds " << data.size() << " values; the scene has "
       << soil.size() << " soil particles";
-    throw core::InputError(initial_stress_file_, "pore_pressure", m.str());
+    throw core::InputError(initial_stress_file_, dataset, m.str());
   }
-  double* u = ps.data(Field::pore_pressure);
-  for (std::size_t k = 0; k < soil.size(); ++k) u[soil[k].second] = data[k];
+  std::vector<double> out(ps.size(), 0.0);
+  for (std::size_t k = 0; k < soil.size(); ++k) out[soil[k].second] = data[k];
+  return out;
+}
+
+void SoilModule::read_pore_pressure(ParticleSet& ps) const {
+  const std::vector<double> u = read_particle_values(ps, "pore_pressure");
+  std::copy(u.begin(), u.end(), ps.data(Field::pore_pressure));
+}
+
+void SoilModule::soften_residual_zone(ParticleSet& ps) {
+  if (residual_zone_ == ResidualZone::none) return;
+  const char* name = residual_zone_ == ResidualZone::all       ? "all"
+                     : residual_zone_ == ResidualZone::plastic ? "plastic"
+                                                               : "saturated";
+  std::vector<double> value;
+  if (residual_zone_ != ResidualZone::all) {
+    const char* dataset = residual_zone_ == ResidualZone::plastic ? "plastic_strain" : "pore_pressure";
+    if (initial_stress_file_.empty() || !core::Hdf5Reader(initial_stress_file_).has(dataset))
+      throw core::InputError(source_file_, "sph.soil.residual_zone",
+                             std::string(name) + " needs the dataset '" + dataset +
+                                 "' of the particle file" +
+                                 (initial_stress_file_.empty() ? "" : " " + initial_stress_file_) +
+                                 (residual_zone_ == ResidualZone::plastic
+                                      ? " (the coupling maps it from an elasto-plastic fem stage)"
+                                      : " (the coupling maps it from a fem stage with pore "
+                                        "pressure)"));
+    value = read_particle_values(ps, dataset);
+  }
+  double* eps_p = ps.data(Field::plastic_strain);
+  std::vector<long> softened(materials_.size(), 0);
+  long in_zone = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::fluid) continue;
+    if (!value.empty() && !(value[i] > 0)) continue;
+    ++in_zone;
+    const materials::Strength& st = materials_[ps.material()[i]].law.strength();
+    if (st.softening == materials::SofteningLaw::none) continue;
+    eps_p[i] = st.softening == materials::SofteningLaw::linear ? st.eps_r : 30 * st.eps_r;
+    ++softened[ps.material()[i]];
+  }
+  std::ostringstream m;
+  m << "sph.soil: residual_zone = " << name << ": ";
+  long total = 0;
+  for (std::size_t k = 0; k < materials_.size(); ++k) {
+    if (softened[k] == 0) continue;
+    m << (total > 0 ? ", " : "") << softened[k] << " particles of '" << materials_[k].name << "'";
+    total += softened[k];
+  }
+  residual_particles_ = total;
+  if (total == 0) {
+    m << "no particle starts at its residual strength (" << in_zone
+      << " in the zone, none of a material with softening)";
+    core::Log::warning(m.str());
+    return;
+  }
+  m << " start at their residual strength";
+  if (in_zone > total)
+    m << " (" << in_zone - total << " more in the zone keep theirs: their materials have no "
+      << "softening)";
+  core::Log::info(m.str());
 }
 
 void SoilModule::update_configuration(ParticleSet& ps, double dt) {
@@ -662,7 +736,9 @@ nlohmann::json SoilModule::report() const {
                                                           : "friction"},
               {"local_damping xi_l", xi_l_},
               {"viscous_damping C_d [1/s]", c_d_},
-              {"most plastic updates in one step", plastic_updates_}});
+              {"most plastic updates in one step", plastic_updates_},
+              {"particles started at their residual strength (residual_zone)",
+               residual_particles_}});
   if (pore_ != PorePressure::none) out["largest initial pore pressure [Pa]"] = pore_largest_;
   if (pore_ == PorePressure::dissipating) out["pore_pressure_time tau [s]"] = pore_time_;
   if (initial_yield_excess_ > -1e300)

@@ -103,6 +103,13 @@ class SoilModule : public Module {
   void read_initial_stress(ParticleSet& particles) const;
   /// Field::pore_pressure from the file's dataset pore_pressure (soil particles in id order).
   void read_pore_pressure(ParticleSet& particles) const;
+  /// One value per soil particle of a dataset of the particle file, by particle index (the
+  /// file holds them in id order; walls get 0). Throws InputError naming the file and dataset.
+  std::vector<double> read_particle_values(const ParticleSet& particles,
+                                           const std::string& dataset) const;
+  /// sph.soil.residual_zone: sets the plastic strain of the particles in the zone (of materials
+  /// with softening) to the end of their softening, and logs how many.
+  void soften_residual_zone(ParticleSet& particles);
   /// Sets the K0 stress from the weight of the soil above each particle in its column of width
   /// dp: sigma_v = -g (sum_j above m_j + m_i / 2) / dp^(dim-1), sigma_h = K0 sigma_v with the
   /// K0 of the particle's material (stacked layers of different densities, sloping surfaces).
@@ -136,6 +143,10 @@ class SoilModule : public Module {
   PorePressure pore_ = PorePressure::none;
   double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
   double pore_largest_ = 0;      ///< largest |u| of the file [Pa]
+  /// sph.soil.residual_zone: where the particles start fully softened (a failure trigger).
+  enum class ResidualZone { none, all, plastic, saturated };
+  ResidualZone residual_zone_ = ResidualZone::none;
+  long residual_particles_ = 0;  ///< particles that started at their residual strength
   double xi_l_;                  ///< local damping coefficient xi_l [-]
   double c_d_;                   ///< viscous damping coefficient C_d [1/s]
   double dt_ = 0;                ///< time step of the current step (friction limiter) [s]

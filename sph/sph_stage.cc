@@ -60,7 +60,9 @@ void SphStage::declare_parameters(core::ParameterSchema& s) {
   s.add_real("sph", "stop_kinetic_fraction", 0, 0, 1, "-",
              "the run ends (status 'at rest') when the kinetic energy of a summary row "
              "(output.summary_interval) falls below this fraction of the largest one so far, "
-             "e.g. 0.01 for a runout that has come to rest; 0: run to end_time");
+             "e.g. 0.01 for a runout that has come to rest; that of the runout bodies (the "
+             "soil) when the scene has them, so that the waves of a water body beside them do "
+             "not hold the run open; 0: run to end_time");
   s.add_integer("sph", "min_particles_per_thread", 2000, 1, 100000000,
                 "use no more threads than particles / this (small scenes run faster on fewer)");
   s.add_real("sph", "dt_collapse_ratio", 1e-3, 0, 1, "-",
@@ -377,13 +379,18 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
     columns.emplace_back(env_.dim == 2 ? "moved volume (|u| > dp) [m3/m]" : "moved volume (|u| > dp) [m3]");
     columns.emplace_back(env_.dim == 2 ? "mass outside the initial body [kg/m]"
                                        : "mass outside the initial body [kg]");
+    // The runout's own energy: free water beside it (a reservoir's waves) may go on moving
+    // long after the soil has stopped.
+    columns.emplace_back(env_.dim == 2 ? "kinetic energy of the runout bodies [J/m]"
+                                       : "kinetic energy of the runout bodies [J]");
   }
   summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv", columns);
   probes_->open(output_dir_ + "/sph");
   if (restart) {
     summary_.resume(loop_.time);
     probes_->resume(loop_.time);
-    for (const auto& row : summary_.rows()) peak_kinetic_ = std::max(peak_kinetic_, row[3]);
+    for (const auto& row : summary_.rows())
+      peak_kinetic_ = std::max(peak_kinetic_, row[stop_energy_column()]);
   }
 }
 
@@ -436,7 +443,7 @@ void SphStage::write_visual_body(std::size_t k) {
 void SphStage::write_summary_row() {
   const int dim = env_.dim;
   // Fixed-order sums so that the figures do not depend on the thread count.
-  double ke = 0, front = -1e300, vmax2 = 0;
+  double ke = 0, ke_runout = 0, front = -1e300, vmax2 = 0;
   std::size_t count = 0;
   // The deposit front: a thin sheet of single particles running ahead of the body is not the
   // runout (sph/runout.h).
@@ -450,15 +457,18 @@ void SphStage::write_summary_row() {
     const double* v = b.particles.data(Field::velocity);
     const double* m = b.particles.data(Field::mass);
     const std::int32_t* kind = b.particles.kind();
+    double ke_body = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (kind[i] != Kind::fluid) continue;
       double v2 = 0;
       for (int d = 0; d < dim; ++d) v2 += v[dim * i + d] * v[dim * i + d];
-      ke += 0.5 * m[i] * v2;
+      ke_body += 0.5 * m[i] * v2;
       front = std::max(front, x[dim * i]);
       vmax2 = std::max(vmax2, v2);
       ++count;
     }
+    ke += ke_body;
+    if (b.particles.has(Field::initial_position)) ke_runout += ke_body;
   }
   double beyond = 0;
   for (const auto& b : bodies_) {
@@ -473,9 +483,14 @@ void SphStage::write_summary_row() {
                              std::sqrt(vmax2), static_cast<double>(count), deposit, beyond};
   if (Runout::applies(sets)) {
     const RunoutMeasures r = runout.measure(sets);
-    row.insert(row.end(), {r.rear, r.runout_plus, r.runout_minus, r.moved_volume, r.mass_outside});
+    row.insert(row.end(),
+               {r.rear, r.runout_plus, r.runout_minus, r.moved_volume, r.mass_outside, ke_runout});
   }
   summary_.add_row(row);
+}
+
+std::size_t SphStage::stop_energy_column() const {
+  return Runout::applies(moving_sets()) ? 14 : 3;
 }
 
 std::vector<const ParticleSet*> SphStage::moving_sets() const {
@@ -640,13 +655,13 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
     write_outputs(false);
     if (observer_) notify_observer();
     if (stop_kinetic_fraction_ > 0 && summary_.n_rows() > rows) {
-      const double kinetic = summary_.rows().back()[3];
+      const double kinetic = summary_.rows().back()[stop_energy_column()];
       peak_kinetic_ = std::max(peak_kinetic_, kinetic);
       if (peak_kinetic_ > 0 && kinetic < stop_kinetic_fraction_ * peak_kinetic_) {
         result.termination = "at rest";
         std::ostringstream m;
-        m << "sph: at rest at t = " << loop_.time << " s (step " << loop_.step
-          << "): the kinetic energy " << kinetic << " fell below " << stop_kinetic_fraction_
+        m << "sph: at rest at t = " << loop_.time << " s (step " << loop_.step << "): the "
+          << (stop_energy_column() == 3 ? "" : "runout bodies' ") << "kinetic energy " << kinetic << " fell below " << stop_kinetic_fraction_
           << " of its peak " << peak_kinetic_ << " (sph.stop_kinetic_fraction)";
         core::Log::info(m.str());
         break;

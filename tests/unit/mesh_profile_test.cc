@@ -467,7 +467,11 @@ TEST(SiteGeometries, EarthDamMatchesItsDimensions) {
   EXPECT_NEAR(area.at("foundation"), 320.0 * 12, 1e-9);
   EXPECT_NEAR(area.at("core"), (6.0 + 44) / 2 * 38, 1e-9);
   // Dam: base 2.5 x 43 + 6 + 2 x 43 = 199.5 m, crest 6 m, 43 m high; the core inside.
-  EXPECT_NEAR(area.at("shell"), (199.5 + 6) / 2 * 43 - 950, 1e-9);
+  // The shells, split at the dam axis x = 170.5 m: each side of the dam less its half core.
+  EXPECT_NEAR(area.at("upstream_shell"), 107.5 * 43 / 2 + 3 * 43 - 475, 1e-9);
+  EXPECT_NEAR(area.at("downstream_shell"), 86.0 * 43 / 2 + 3 * 43 - 475, 1e-9);
+  EXPECT_NEAR(area.at("upstream_shell") + area.at("downstream_shell"), (199.5 + 6) / 2 * 43 - 950,
+              1e-9);
   EXPECT_EQ(names(m.boundaries),
             (std::vector<std::string>{"base", "crest", "downstream", "downstream_ground",
                                       "left_below_water", "right", "upstream_above_water",

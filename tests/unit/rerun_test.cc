@@ -253,11 +253,12 @@ TEST(RunReport, AColumnAtRestHasNoRunoutAndTheRunWritesItsProfileAndPlots) {
   std::vector<double> v;
   std::stringstream fields(last);
   for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
-  ASSERT_EQ(v.size(), 14u);
+  ASSERT_EQ(v.size(), 15u);
   EXPECT_LT(std::abs(v[10]), 1e-3);  // runout +x [m], dp = 0.25 m
   EXPECT_LT(std::abs(v[11]), 1e-3);  // runout -x [m]
   EXPECT_DOUBLE_EQ(v[12], 0);        // moved volume
   EXPECT_DOUBLE_EQ(v[13], 0);        // mass outside
+  EXPECT_DOUBLE_EQ(v[14], v[3]);     // one body: the runout's kinetic energy is all of it
   // The profile: four columns of 0.25 m, each 10 m of soil on the floor at y = 0.
   std::ifstream profile(dir + "/sph/deposit_profile.csv");
   std::getline(profile, header);

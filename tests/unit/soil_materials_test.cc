@@ -159,3 +159,66 @@ TEST(SoilMaterials, TheStrengthFactorDividesCohesionAndTanPhiOfEveryMaterial) {
     EXPECT_NEAR(st.psi, std::min(20 * degree, std::atan(std::tan(phi[k]) / 2)), 1e-14);
   }
 }
+
+// The residual-zone trigger (sph.soil.residual_zone = all): the fill (linear softening to phi'_r
+// = 10 deg) starts fully softened, the cover (no softening) keeps its strength. Both layers
+// start in the K0 state (K0 = 0.33 and 0.43), inside the peak Mohr-Coulomb cone of 35 deg
+// (K_a = 0.27) but outside the fill's residual one (K_a = 0.70): after the first step the fill
+// lies on its residual surface, (a1 - a3) = (a1 + a3) sin(phi'_r) in principal compressions,
+// and the cover is still at K0.
+TEST(SoilMaterials, TheResidualZoneStartsItsParticlesAtTheResidualStrength) {
+  const std::vector<std::string> law = {
+      "sph.soil.model=mohr_coulomb",         "sph.soil.friction_angle=35",
+      "sph.soil.fill.softening=linear",      "sph.soil.fill.residual_friction_angle=10",
+      "sph.soil.fill.softening_strain=0.05", "sph.max_steps=1",
+      "sph.soil.viscous_damping=0"};
+  auto after_one_step = [&](const std::string& zone, nlohmann::json* report) {
+    std::vector<std::string> set = law;
+    set.push_back("sph.soil.residual_zone=" + zone);
+    pipelines::Scene s(layers_scene, set);
+    s.sph_stage()->set_progress(false);
+    s.sph_stage()->run(test_dir() + "_" + zone);
+    *report = s.sph_stage()->report();
+    return s.sph_stage()->particles();
+  };
+  const double sin_r = std::sin(10 * M_PI / 180), k0_cover = 0.25 / 0.75, k0_fill = 0.3 / 0.7;
+  for (const std::string zone : {"all", "none"}) {
+    nlohmann::json report;
+    const ParticleSet ps = after_one_step(zone, &report);
+    const double* s = ps.data(Field::stress);
+    const double* eps = ps.data(Field::plastic_strain);
+    const double* x = ps.data(Field::position);
+    double worst_surface = 0, worst_k0[2] = {0, 0}, eps_min[2] = {1e300, 1e300}, eps_max[2] = {0, 0};
+    for (std::size_t i = 0; i < ps.n_active(); ++i) {
+      if (ps.kind()[i] != Kind::fluid) continue;
+      const int k = ps.material()[i];
+      eps_min[k] = std::min(eps_min[k], eps[i]);
+      eps_max[k] = std::max(eps_max[k], eps[i]);
+      const double depth = (k == 0 ? 1.0 : 0.5) - x[2 * i + 1];
+      if (depth < 0.2) continue;  // below the kernel's reach of the surface or the interface
+      const double a1 = -s[6 * i + 1], a3 = -s[6 * i];
+      if (k == 1 && zone == "all")
+        worst_surface = std::max(worst_surface, std::abs((a1 - a3) - (a1 + a3) * sin_r) / a1);
+      else
+        worst_k0[k] = std::max(worst_k0[k], std::abs(a3 / a1 - (k == 0 ? k0_cover : k0_fill)));
+    }
+    EXPECT_LT(worst_k0[0], 1e-3) << zone;
+    if (zone == "all") {
+      EXPECT_LT(worst_surface, 1e-6);
+      EXPECT_GE(eps_min[1], 0.05);  // fully softened, and softer still after the return
+      EXPECT_LT(eps_max[0], 1e-12);
+      EXPECT_GT(report["modules"]["soil"]["particles started at their residual strength (residual_zone)"].get<long>(), 0);
+    } else {
+      EXPECT_LT(worst_k0[1], 1e-3);
+      EXPECT_LT(eps_max[1], 1e-12);
+    }
+  }
+  // A zone from a particle file needs the file.
+  const std::string message = testing_support::input_error_message([&] {
+    std::vector<std::string> set = law;
+    set.push_back("sph.soil.residual_zone=saturated");
+    pipelines::Scene s(layers_scene, set);
+    s.sph_stage()->run(test_dir());
+  });
+  EXPECT_NE(message.find("sph.soil.residual_zone"), std::string::npos) << message;
+}

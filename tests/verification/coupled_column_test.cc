@@ -12,6 +12,7 @@
 
 #include "pipelines/verify/case_runner.h"
 #include "core/error.h"
+#include "core/hdf5_file.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/coupled_column.h"
 #include "sph/sph_stage.h"
@@ -159,6 +160,43 @@ TEST(CoupledColumn, ASubmergedColumnUnderAWaterBodyStaysAtRest) {
   ASSERT_EQ(bare.status, 0);
   EXPECT_GT(at_rest(bare)["largest stress drift / |sigma_v| (below 3 dp)"].get<double>(), 0.2);
   EXPECT_GT(at_rest(bare)["largest displacement [m]"].get<double>(), 1e-2);
+}
+
+TEST(CoupledColumn, TheSaturatedZoneStartsAtItsResidualStrength) {
+  // The wet column (water table at 6 m) of a Mohr-Coulomb soil (phi' = 35 deg, linear softening
+  // to 10 deg): sph.soil.residual_zone = saturated starts the particles below the water table
+  // (u > 0 in the particle file) fully softened, those above keep their peak strength. The
+  // mapped FEM plastic strain is in the file (zero: the K0 state lies inside the peak cone).
+  const VerifyOptions options =
+      geohazard::testing_support::verify_options("coupled-k0-column-residual");
+  const SceneRun run = run_scene_case(
+      options, "coupled-k0-column.prm",
+      {"fem.pore_pressure.model=hydrostatic", "fem.pore_pressure.water_table=6",
+       "fem.materials=soil: rho = 2000, E = 1e7, nu = 0.3, model = mohr_coulomb, c = 0, phi = 35",
+       "sph.soil.model=mohr_coulomb", "sph.soil.friction_angle=35",
+       "sph.soil.softening=linear", "sph.soil.residual_friction_angle=10",
+       "sph.soil.softening_strain=0.05", "sph.soil.residual_zone=saturated", "sph.max_steps=1"},
+      "saturated");
+  ASSERT_EQ(run.status, 0);
+  const auto& ps = run.scene->sph_stage()->particles();
+  const double* eps = ps.data(geohazard::sph::Field::plastic_strain);
+  const double* x0 = ps.data(geohazard::sph::Field::initial_position);
+  std::size_t below = 0, above = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != geohazard::sph::Kind::fluid) continue;
+    if (x0[2 * i + 1] < 6) {
+      ++below;
+      EXPECT_GE(eps[i], 0.05) << "y = " << x0[2 * i + 1];
+    } else {
+      ++above;
+      EXPECT_LT(eps[i], 1e-12) << "y = " << x0[2 * i + 1];
+    }
+  }
+  EXPECT_EQ(below, 4u * 24u);  // 6 m of the 1 m column at dp = 0.25 m
+  EXPECT_EQ(above, 4u * 16u);
+  const geohazard::core::Hdf5Reader file(run.output_dir + "/coupling/particles_t0.h5");
+  ASSERT_TRUE(file.has("plastic_strain"));
+  for (double e : file.read_real("plastic_strain")) EXPECT_EQ(e, 0.0);
 }
 
 TEST(CoupledColumn, TheSoilBodyTakesTheMappedParticlesAndComesFirst) {
