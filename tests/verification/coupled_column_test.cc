@@ -19,6 +19,20 @@
 
 using namespace geohazard::pipelines;
 
+namespace {
+/// The at-rest record of a run's run.json.
+nlohmann::json at_rest(const SceneRun& run) {
+  std::ifstream in(run.output_dir + "/run.json");
+  return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];
+}
+
+/// The overrides a followed by b.
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+}  // namespace
+
 TEST(CoupledColumn, MappedStateMatchesTheClosedFormAndStaysAtRest) {
   const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column");
   const CoupledColumnLevel l = run_coupled_column_level(options, 1);
@@ -37,10 +51,6 @@ TEST(CoupledColumn, MappedStateMatchesTheClosedFormAndStaysAtRest) {
 
 TEST(CoupledColumn, TheAtRestCheckReportsTheDriftAndCanStopTheRunout) {
   const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-at-rest");
-  auto at_rest = [](const SceneRun& run) {
-    std::ifstream in(run.output_dir + "/run.json");
-    return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];
-  };
   // The mapped column settles as the SPH K0 column does: about 1.2 % of drift, within 2 %.
   const SceneRun pass = run_scene_case(
       options, "coupled-k0-column.prm",
@@ -75,14 +85,7 @@ TEST(CoupledColumn, AWetColumnCarriesItsPorePressureAndStaysAtRest) {
   const std::vector<std::string> wet = {"fem.pore_pressure.model=hydrostatic",
                                         "fem.pore_pressure.water_table=6",
                                         "coupling.at_rest_time=1", "sph.end_time=0.01"};
-  auto with = [&](std::vector<std::string> more) {
-    more.insert(more.begin(), wet.begin(), wet.end());
-    return more;
-  };
-  auto at_rest = [](const SceneRun& run) {
-    std::ifstream in(run.output_dir + "/run.json");
-    return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];
-  };
+  auto with = [&](const std::vector<std::string>& more) { return joined(wet, more); };
   const SceneRun carried = run_scene_case(options, "coupled-k0-column.prm", with({}), "carried");
   ASSERT_EQ(carried.status, 0);
   const auto rest = at_rest(carried);
@@ -129,14 +132,7 @@ TEST(CoupledColumn, ASubmergedColumnUnderAWaterBodyStaysAtRest) {
       "fem.pore_pressure.model=hydrostatic", "fem.pore_pressure.water_table=14",
       "fem.water_loads=top: level 14",       "geometry.tank=0,0,1,15",
       "coupling.at_rest_time=1",             "sph.end_time=0.01"};
-  auto with = [&](std::vector<std::string> more) {
-    more.insert(more.begin(), submerged.begin(), submerged.end());
-    return more;
-  };
-  auto at_rest = [](const SceneRun& run) {
-    std::ifstream in(run.output_dir + "/run.json");
-    return nlohmann::json::parse(in)["stages"]["coupling"]["at rest"];
-  };
+  auto with = [&](const std::vector<std::string>& more) { return joined(submerged, more); };
   const SceneRun water = run_scene_case(
       options, "coupled-k0-column.prm",
       with({"sph.modules=soil, water", "geometry.fluid=0,10,1,14", "geometry.fluid_materials=water"}),
