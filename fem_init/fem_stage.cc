@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/log.h"
@@ -29,9 +30,7 @@ using namespace dealii;
 namespace {
 std::unique_ptr<Utilities::MPI::MPI_InitFinalize> g_mpi;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using core::seconds_since;
 
 /// A survey profile as fem.mesh: the .geo and .msh meshed from it, in a private temporary
 /// folder until run() copies them under fem/; the folder goes with the stage.

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "fem_init/elastoplastic.h"
@@ -51,11 +52,7 @@ const MaterialProperties& Geostatic::material(unsigned id) const {
   return it->second;
 }
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
+using core::seconds_since;
 
 void Geostatic::run() {
   auto t0 = std::chrono::steady_clock::now();

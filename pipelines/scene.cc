@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
@@ -180,9 +181,7 @@ void clear_previous_output(const std::string& dir, const std::vector<std::string
   }
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using core::seconds_since;
 
 /// A file of the run in run.json: its path (relative to the output directory when under it)
 /// and its SHA-256, as `sha256sum` prints it.

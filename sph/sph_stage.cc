@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/log.h"
@@ -25,9 +26,7 @@ namespace geohazard::sph {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using core::seconds_since;
 
 const char* const visual_field_options =
     "velocity|pressure|density|mass|acceleration|density_rate|stress|plastic_strain|"
