@@ -24,17 +24,26 @@ nlohmann::ordered_json AtRestResult::record() const {
           {"largest displacement [m]", max_displacement}};
 }
 
+namespace {
+/// sqrt(g H), H the height of the seeded body (plus one spacing) [m/s].
+double speed_scale(const SeededParticles& seeded, double dp, double g) {
+  double bottom = 1e300, highest = -1e300;
+  for (std::size_t p = 0; p < seeded.size(); ++p) {
+    bottom = std::min(bottom, seeded.position[2 * p + 1]);
+    highest = std::max(highest, seeded.position[2 * p + 1]);
+  }
+  return std::sqrt(g * std::max(highest - bottom + dp, dp));
+}
+}  // namespace
+
 AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleSet& ps, double dp,
                              double g) {
   // Depth below the top of each column of width dp, for the particles the criterion keeps.
   std::map<long, double> top;
-  double bottom = 1e300, highest = -1e300;
   for (std::size_t p = 0; p < seeded.size(); ++p) {
     const long col = std::lround(seeded.position[2 * p] / dp - 0.5);
     const double y = seeded.position[2 * p + 1];
     top[col] = top.count(col) ? std::max(top[col], y) : y;
-    bottom = std::min(bottom, y);
-    highest = std::max(highest, y);
   }
   AtRestResult out;
   std::vector<double> drifts;
@@ -43,7 +52,7 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
   const double* s = ps.data(sph::Field::stress);
   // The mapped stress is effective; a soil that carries pore pressure holds the total stress.
   const double* u = ps.has(sph::Field::pore_pressure) ? ps.data(sph::Field::pore_pressure) : nullptr;
-  const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
+  const double scale = speed_scale(seeded, dp, g);
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
     const std::size_t p = static_cast<std::size_t>(ps.id()[i]);
@@ -80,12 +89,7 @@ AtRestResult measure_at_rest(const SeededParticles& seeded, const sph::ParticleS
 
 double water_speed_ratio(const SeededParticles& seeded, const sph::ParticleSet& ps, double dp,
                          double g) {
-  double bottom = 1e300, highest = -1e300;
-  for (std::size_t p = 0; p < seeded.size(); ++p) {
-    bottom = std::min(bottom, seeded.position[2 * p + 1]);
-    highest = std::max(highest, seeded.position[2 * p + 1]);
-  }
-  const double scale = std::sqrt(g * std::max(highest - bottom + dp, dp));
+  const double scale = speed_scale(seeded, dp, g);
   const double* v = ps.data(sph::Field::velocity);
   double out = 0;
   for (std::size_t i = 0; i < ps.n_active(); ++i)

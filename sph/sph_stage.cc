@@ -382,6 +382,7 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
     // long after the soil has stopped.
     columns.emplace_back(env_.dim == 2 ? "kinetic energy of the runout bodies [J/m]"
                                        : "kinetic energy of the runout bodies [J]");
+    stop_energy_column_ = columns.size() - 1;
   }
   summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv", columns);
   probes_->open(output_dir_ + "/sph");
@@ -389,7 +390,7 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
     summary_.resume(loop_.time);
     probes_->resume(loop_.time);
     for (const auto& row : summary_.rows())
-      peak_kinetic_ = std::max(peak_kinetic_, row[stop_energy_column()]);
+      peak_kinetic_ = std::max(peak_kinetic_, row[stop_energy_column_]);
   }
 }
 
@@ -486,10 +487,6 @@ void SphStage::write_summary_row() {
                {r.rear, r.runout_plus, r.runout_minus, r.moved_volume, r.mass_outside, ke_runout});
   }
   summary_.add_row(row);
-}
-
-std::size_t SphStage::stop_energy_column() const {
-  return Runout::applies(moving_sets()) ? 14 : 3;
 }
 
 std::vector<const ParticleSet*> SphStage::moving_sets() const {
@@ -654,13 +651,13 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
     write_outputs(false);
     if (observer_) notify_observer();
     if (stop_kinetic_fraction_ > 0 && summary_.n_rows() > rows) {
-      const double kinetic = summary_.rows().back()[stop_energy_column()];
+      const double kinetic = summary_.rows().back()[stop_energy_column_];
       peak_kinetic_ = std::max(peak_kinetic_, kinetic);
       if (peak_kinetic_ > 0 && kinetic < stop_kinetic_fraction_ * peak_kinetic_) {
         result.termination = "at rest";
         std::ostringstream m;
         m << "sph: at rest at t = " << loop_.time << " s (step " << loop_.step << "): the "
-          << (stop_energy_column() == 3 ? "" : "runout bodies' ") << "kinetic energy " << kinetic << " fell below " << stop_kinetic_fraction_
+          << (stop_energy_column_ == 3 ? "" : "runout bodies' ") << "kinetic energy " << kinetic << " fell below " << stop_kinetic_fraction_
           << " of its peak " << peak_kinetic_ << " (sph.stop_kinetic_fraction)";
         core::Log::info(m.str());
         break;

@@ -103,9 +103,6 @@ class SphStage {
   void write_visual();
   void write_visual_body(std::size_t k);
   void write_summary_row();
-  /// The summary column whose kinetic energy sph.stop_kinetic_fraction watches: that of the
-  /// runout bodies (those that carry initial positions, the soil) when there are any, else all.
-  std::size_t stop_energy_column() const;
   /// Every body's particle set, in body order.
   std::vector<const ParticleSet*> moving_sets() const;
   /// Writes sph/deposit_profile.csv and returns the runout line (StageResult::runout).
@@ -148,10 +145,14 @@ class SphStage {
   double end_time_, cfl_;
   long max_steps_;
   /// sph.stop_kinetic_fraction: the run ends when the kinetic energy of a summary row (of the
-  /// runout bodies, stop_energy_column) falls below this fraction of the largest one so far
+  /// runout bodies, stop_energy_column_) falls below this fraction of the largest one so far
   /// (0: off) [-].
   double stop_kinetic_fraction_ = 0;
   double peak_kinetic_ = 0;  ///< largest kinetic energy of the summary rows [J/m or J]
+  /// The summary column whose kinetic energy sph.stop_kinetic_fraction watches: that of the
+  /// runout bodies (those that carry initial positions, the soil) when there are any, else
+  /// that of all bodies (column 3); set with the columns.
+  std::size_t stop_energy_column_ = 3;
   double dt_collapse_ratio_;
   double speed_limit_ = 0;
   bool progress_ = true;
