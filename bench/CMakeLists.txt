@@ -32,3 +32,12 @@ add_custom_target(benchmark-fem
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   USES_TERMINAL
   COMMENT "FEM benchmark on the dumpsite section (bench/run_fem_benchmark.py)")
+# The coupling stage seeding and mapping about 1e6 particles from about 1e5 cells of the dumpsite
+# section, on 1 and 2 threads (bench/run_seeding_benchmark.py; about 3 minutes):
+#   cmake --build <build dir> --target benchmark-seeding
+add_custom_target(benchmark-seeding
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_seeding_benchmark.py --binary $<TARGET_FILE:geohazard>
+  DEPENDS geohazard
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  USES_TERMINAL
+  COMMENT "Coupling seeding benchmark on the dumpsite section (bench/run_seeding_benchmark.py)")

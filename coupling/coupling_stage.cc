@@ -1,11 +1,13 @@
 #include "coupling/coupling_stage.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hdf5_file.h"
@@ -168,7 +170,10 @@ std::string CouplingStage::particle_file(const std::string& output_dir) {
 
 nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
   const std::string state_file = output_dir + "/fem/fem_state.h5";
+  auto t0 = std::chrono::steady_clock::now();
   const fem_init::FemState state = fem_init::read_fem_state(state_file);
+  const double read_seconds = core::seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   SeedOptions options;
   options.dp = dp_;
   options.origin = origin_;
@@ -184,6 +189,7 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     options.density[id] = density_.at(moving_[k]);
   }
   particles_ = seed_particles(state, options);
+  const double seed_seconds = core::seconds_since(t0);
   nlohmann::ordered_json trigger;
   if (fos_multiple_ > 0) {
     if (!state.has_factor_of_safety())
@@ -244,6 +250,7 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
   }
 
   namespace fs = std::filesystem;
+  t0 = std::chrono::steady_clock::now();
   fs::create_directories(fs::path(output_dir) / "coupling");
   {
     core::Hdf5Writer out(particle_file(output_dir));
@@ -283,6 +290,9 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     fields.push_back({"FEM plastic strain [-]", 1, particles_.plastic_strain.data(), nullptr});
   core::write_vtp(output_dir + "/coupling/particles_t0.vtp", 2, particles_.size(),
                   particles_.position.data(), fields);
+  record["wall time reading the FEM state [s]"] = read_seconds;
+  record["wall time seeding and mapping [s]"] = seed_seconds;
+  record["wall time writing the particles [s]"] = core::seconds_since(t0);
   std::ostringstream m;
   m << "coupling: " << particles_.size() << " particles seeded at dp = " << dp_ << " m";
   core::Log::info(m.str());
