@@ -108,6 +108,7 @@ AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles&
   prm.set("sph.max_steps", "0");
   prm.set("sph.soil.strength_factor", "1");
   prm.set("sph.soil.residual_zone", "none");
+  prm.set("sph.soil.pore_pressure_trigger", "false");
   if (damping > 0) {
     c.precision(17);
     c << damping;

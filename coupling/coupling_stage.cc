@@ -260,6 +260,8 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     out.write("mass", particles_.mass);
     if (!particles_.pore_pressure.empty()) out.write("pore_pressure", particles_.pore_pressure);
     if (!particles_.plastic_strain.empty()) out.write("plastic_strain", particles_.plastic_strain);
+    if (!particles_.pore_pressure_trigger.empty())
+      out.write("pore_pressure_trigger", particles_.pore_pressure_trigger);
     out.attribute("source", state_file);
     // What the SPH stage takes from the coupling besides the particles: a rerun from it
     // (`geohazard run --from sph`) reads them back with restore().
@@ -288,6 +290,9 @@ nlohmann::ordered_json CouplingStage::run(const std::string& output_dir) {
     fields.push_back({"pore pressure [Pa]", 1, particles_.pore_pressure.data(), nullptr});
   if (!particles_.plastic_strain.empty())
     fields.push_back({"FEM plastic strain [-]", 1, particles_.plastic_strain.data(), nullptr});
+  if (!particles_.pore_pressure_trigger.empty())
+    fields.push_back(
+        {"trigger pore pressure [Pa]", 1, particles_.pore_pressure_trigger.data(), nullptr});
   core::write_vtp(output_dir + "/coupling/particles_t0.vtp", 2, particles_.size(),
                   particles_.position.data(), fields);
   record["wall time reading the FEM state [s]"] = read_seconds;

@@ -189,6 +189,9 @@ SeededParticles seed_particles(const fem_init::FemState& s, const SeedOptions& o
   const bool with_pore = s.pore_pressure.size() == s.n_cells * s.points_per_cell;
   std::vector<std::pair<const std::vector<double>*, int>> fields = {{&s.stress_eff, 4}};
   if (with_pore) fields.emplace_back(&s.pore_pressure, 1);
+  const bool with_trigger = s.pore_pressure_trigger.size() == s.n_cells * s.points_per_cell;
+  const int trigger_index = 4 + (with_pore ? 1 : 0);
+  if (with_trigger) fields.emplace_back(&s.pore_pressure_trigger, 1);
   const bool with_plastic = s.plastic_strain.size() == s.n_cells * s.points_per_cell;
   std::map<long, CellFit> fits;  // built for the cells that hold a particle
   long i0[2], i1[2];
@@ -213,6 +216,7 @@ SeededParticles seed_particles(const fem_init::FemState& s, const SeedOptions& o
       out.stress.insert(out.stress.end(),
                         {f.value(0, x, y), f.value(1, x, y), f.value(2, x, y), f.value(3, x, y), 0.0, 0.0});
       if (with_pore) out.pore_pressure.push_back(f.value(4, x, y));
+      if (with_trigger) out.pore_pressure_trigger.push_back(f.value(trigger_index, x, y));
       if (with_plastic) {
         // The cell's mean: the zone of plastic cells stays sharp, and a fit of a field that is
         // zero at most points cannot turn negative.

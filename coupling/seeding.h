@@ -46,6 +46,8 @@ struct SeededParticles {
   std::vector<std::int32_t> fem_material; ///< FEM material id
   std::vector<double> stress;             ///< xx, yy, zz, xy, yz, xz per particle [Pa], tension +
   std::vector<double> pore_pressure;      ///< one per particle, if the state has it [Pa]
+  /// The trigger seepage's pore pressure, one per particle, if the state has it [Pa].
+  std::vector<double> pore_pressure_trigger;
   /// Equivalent plastic strain of the FEM state, the mean of the particle's cell (so the
   /// plastic zone keeps the cells' outline), if the state has it (elasto-plastic) [-].
   std::vector<double> plastic_strain;

@@ -116,7 +116,8 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
 
 void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
                  const std::map<unsigned, std::string>& material_names,
-                 const FemSettings& settings, const FactorOfSafety* factor_of_safety) {
+                 const FemSettings& settings, const FactorOfSafety* factor_of_safety,
+                 const std::vector<double>* trigger_pore_pressure) {
   const auto& dof = geostatic.dof_handler();
   const auto& tria = dof.get_triangulation();
   const Quadrature<2>& quadrature = geostatic.quadrature();
@@ -132,8 +133,8 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
   FEValues<2> fv(mapping, linear, quadrature, update_quadrature_points | update_JxW_values);
   constexpr unsigned ccw[4] = {0, 1, 3, 2};  // deal.II's lexicographic corners, anticlockwise
   // One block per locally owned cell: its CellId (4 numbers), material, corners, corner
-  // displacement and head, then per point x, y, w, sigma' (4), p, S, eps_p.
-  const std::size_t per_point = 10, block = 4 + 1 + 8 + 8 + 4 + n_q * per_point;
+  // displacement and head, then per point x, y, w, sigma' (4), p, S, eps_p, trigger p.
+  const std::size_t per_point = 11, block = 4 + 1 + 8 + 8 + 4 + n_q * per_point;
   std::vector<double> local;
   for (const auto& cell : dof.active_cell_iterators()) {
     if (!cell->is_locally_owned()) continue;
@@ -159,6 +160,7 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
       local.push_back(p[base + q]);
       local.push_back(seepage ? saturation[base + q] : 1.0);
       local.push_back(plastic ? eps_p[base + q] : 0.0);
+      local.push_back(trigger_pore_pressure ? (*trigger_pore_pressure)[base + q] : 0.0);
     }
   }
   const auto comm = tria.get_communicator();
@@ -174,7 +176,8 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
                                         &all[b * block] + 4);
   });
   std::vector<std::int32_t> material;
-  std::vector<double> vertices, displacement, head, xy, weight, stress, pressure, sat, strain;
+  std::vector<double> vertices, displacement, head, xy, weight, stress, pressure, sat, strain,
+      trigger;
   for (const std::size_t c : order) {
     const double* b = &all[c * block];
     material.push_back(static_cast<std::int32_t>(b[4]));
@@ -189,6 +192,7 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
       pressure.push_back(x[7]);
       sat.push_back(x[8]);
       strain.push_back(x[9]);
+      trigger.push_back(x[10]);
     }
   }
   core::Hdf5Writer out(directory + "/fem_state.h5");
@@ -212,6 +216,7 @@ void write_state(const std::string& directory, const Geostatic& geostatic, const
   out.write("quadrature/pore_pressure", pressure);
   if (seepage) out.write("quadrature/saturation", sat);
   if (plastic) out.write("quadrature/plastic_strain", strain);
+  if (trigger_pore_pressure) out.write("quadrature/pore_pressure_trigger", trigger);
   if (factor_of_safety)
     out.write("strength_reduction/bracket",
               std::vector<double>{factor_of_safety->stable_factor, factor_of_safety->failed_factor});

@@ -22,9 +22,12 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
 /// Writes the state the coupling stage reads, directory/fem_state.h5 (format in
 /// fem_init/fem_state.h), gathered on rank 0 with the cells in an order that does not depend on
 /// the partition. material_names: physical surface name of each material id; factor_of_safety:
-/// the strength reduction's result, or nullptr when the scene computed none.
+/// the strength reduction's result, or nullptr when the scene computed none;
+/// trigger_pore_pressure: the trigger seepage's pore pressure at the quadrature points (layout
+/// of Geostatic::pore_pressure), or nullptr.
 void write_state(const std::string& directory, const Geostatic& geostatic, const Seepage* seepage,
                  const std::map<unsigned, std::string>& material_names,
-                 const FemSettings& settings, const FactorOfSafety* factor_of_safety);
+                 const FemSettings& settings, const FactorOfSafety* factor_of_safety,
+                 const std::vector<double>* trigger_pore_pressure = nullptr);
 
 }  // namespace geohazard::fem_init

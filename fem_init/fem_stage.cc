@@ -105,6 +105,10 @@ struct FemStage::Impl {
   std::unique_ptr<Seepage> seepage;
   std::map<unsigned, HydraulicBoundary> hydraulic;  ///< by boundary id
   std::map<unsigned, std::string> boundary_names;   ///< by boundary id
+  /// The trigger's second seepage (fem.seepage.trigger_boundaries): conditions and names.
+  std::unique_ptr<Seepage> trigger;
+  std::map<unsigned, HydraulicBoundary> trigger_hydraulic;
+  std::map<unsigned, std::string> trigger_names;
   double mesh_seconds = 0;
   SurveyMesh survey;  ///< fem.mesh as a survey profile
 };
@@ -147,6 +151,16 @@ FemStage::FemStage(const core::Parameters& prm) : impl_(std::make_unique<Impl>()
     const unsigned id = m.mesh.boundary_id(name, m.settings.scene_file, "fem.seepage.boundaries");
     m.hydraulic[id] = b;
     m.boundary_names[id] = name;
+  }
+  if (!m.settings.seepage.trigger_boundaries.empty()) {
+    m.trigger_hydraulic = m.hydraulic;
+    m.trigger_names = m.boundary_names;
+    for (const auto& [name, b] : m.settings.seepage.trigger_boundaries) {
+      const unsigned id =
+          m.mesh.boundary_id(name, m.settings.scene_file, "fem.seepage.trigger_boundaries");
+      m.trigger_hydraulic[id] = b;
+      m.trigger_names[id] = name;
+    }
   }
 
   ensure_mpi();  // after the input checks: MPI start-up takes a second or two
@@ -225,6 +239,26 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   }
   m.geostatic->run();
   const double solve_seconds = seconds_since(t0) - seepage_seconds;
+  // The trigger: a second steady seepage whose pore pressure the runout starts with; the
+  // geostatic state above stays the one of the first.
+  std::vector<double> trigger_pressure;
+  double trigger_seconds = 0, largest_rise = 0;
+  if (!m.trigger_hydraulic.empty()) {
+    const auto t3 = std::chrono::steady_clock::now();
+    core::Log::info("fem: the trigger's seepage (fem.seepage.trigger_boundaries)");
+    m.trigger = std::make_unique<Seepage>(*m.tria, m.settings, m.materials, m.trigger_hydraulic,
+                                          m.trigger_names);
+    m.trigger->run();
+    trigger_pressure = m.trigger->pore_pressure(m.geostatic->quadrature());
+    const auto& initial = m.geostatic->pore_pressure();
+    for (std::size_t k = 0; k < trigger_pressure.size(); ++k)
+      largest_rise = std::max(largest_rise, trigger_pressure[k] - initial[k]);
+    largest_rise = Utilities::MPI::max(largest_rise, m.tria->get_communicator());
+    trigger_seconds = seconds_since(t3);
+    std::ostringstream line;
+    line << "fem: the trigger raises the pore pressure by up to " << largest_rise << " Pa";
+    core::Log::info(line.str());
+  }
   FactorOfSafety fos;
   double fos_seconds = 0;
   if (m.settings.factor_of_safety.enabled) {
@@ -257,7 +291,8 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   std::map<unsigned, std::string> material_names;
   for (const auto& [id, mat] : m.materials) material_names[id] = mat.name;
   write_state(dir, *m.geostatic, m.seepage.get(), material_names, m.settings,
-              m.settings.factor_of_safety.enabled ? &fos : nullptr);
+              m.settings.factor_of_safety.enabled ? &fos : nullptr,
+              m.trigger ? &trigger_pressure : nullptr);
   if (m.settings.factor_of_safety.enabled && mpi_rank() == 0) {
     std::ostringstream csv;
     csv << "factor,stable,converged,load_fraction,increments,newton_iterations,step_cuts,"
@@ -347,6 +382,17 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
     sp["seepage face exit height [m]"] = q.seepage_exit_height;
     sp["phreatic line"] = "fem/phreatic_line.csv";
     r["seepage"] = sp;
+  }
+  if (m.trigger) {
+    const SeepageSummary& q = m.trigger->summary();
+    nlohmann::ordered_json tr;
+    tr["iterations"] = q.iterations;
+    tr["last head change / head range"] = q.last_change;
+    for (const auto& [name, inflow] : q.inflow) tr["inflow " + name + " [m^2/s]"] = inflow;
+    tr["largest rise of the pore pressure [Pa]"] = largest_rise;
+    tr["wall time [s]"] = trigger_seconds;
+    tr["state dataset"] = "quadrature/pore_pressure_trigger";
+    r["seepage trigger"] = tr;
   }
   r["wall time output [s]"] = output_seconds;
   r["area [m^2]"] = s.area;

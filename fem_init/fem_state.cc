@@ -44,6 +44,7 @@ FemState read_fem_state(const std::string& path) {
   s.pore_pressure = real("quadrature/pore_pressure", m, false);
   s.saturation = real("quadrature/saturation", m, true);
   s.plastic_strain = real("quadrature/plastic_strain", m, true);
+  s.pore_pressure_trigger = real("quadrature/pore_pressure_trigger", m, true);
   const std::vector<double> bracket = real("strength_reduction/bracket", 2, true);
   if (!bracket.empty()) s.fos_stable = bracket[0], s.fos_failed = bracket[1];
   return s;

@@ -14,6 +14,8 @@
 ///   quadrature/pore_pressure double [n*m]    chi p [Pa], compression positive, suction negative
 ///   quadrature/saturation   double [n*m]     degree of saturation [-] (steady seepage)
 ///   quadrature/plastic_strain double [n*m]   equivalent plastic strain [-] (elasto-plastic)
+///   quadrature/pore_pressure_trigger double [n*m]  chi p of the trigger's second seepage [Pa]
+///                                            (fem.seepage.trigger_boundaries)
 ///   strength_reduction/bracket double [2]    largest stable and smallest failed F of the
 ///                                            strength reduction [-] (0: none found); only when
 ///                                            fem.factor_of_safety.enabled
@@ -36,7 +38,8 @@ struct FemState {
   std::map<int, std::string> material_names;
   std::vector<std::int32_t> material_id;
   std::vector<double> vertices, displacement, head;
-  std::vector<double> xy, weight, stress_eff, pore_pressure, saturation, plastic_strain;
+  std::vector<double> xy, weight, stress_eff, pore_pressure, saturation, plastic_strain,
+      pore_pressure_trigger;
   /// Strength reduction: largest stable and smallest failed factor, both 0 without one.
   double fos_stable = 0, fos_failed = 0;
   bool has_factor_of_safety() const { return fos_stable > 0 || fos_failed > 0; }

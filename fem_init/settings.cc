@@ -49,6 +49,12 @@ void declare_parameters(core::ParameterSchema& s) {
              "hydraulic condition of each physical curve: 'name: head H; name: flux q; name: "
              "seepage; ...' with total head H [m], inflow q [m/s] (rainfall > 0), seepage face "
              "(outflow at zero pressure where the water reaches it); unnamed curves: no flow");
+  s.add_text("fem.seepage", "trigger_boundaries", "",
+             "failure trigger: the hydraulic conditions of a second steady seepage (a raised "
+             "leachate or reservoir level, rainfall), in the syntax of boundaries; each named "
+             "curve replaces its condition in boundaries, the others keep theirs. Its pore "
+             "pressure goes to the state file (quadrature/pore_pressure_trigger) and the SPH "
+             "soil starts its runout with it (sph.soil.pore_pressure_trigger); empty: none");
   s.add_selection("fem.seepage", "method", "newton", "newton|picard|transient",
                   "iteration of the steady Richards equation: Newton with line search, or "
                   "under-relaxed Picard (both fall back to the transient march when they do "
@@ -231,6 +237,34 @@ MaterialProperties read_material(const std::string& file, const std::string& key
   return m;
 }
 
+/// 'name: head H; name: flux q; name: seepage; name: no_flow' of key.
+std::map<std::string, HydraulicBoundary> hydraulic_boundaries(const std::string& file,
+                                                              const std::string& key,
+                                                              const std::string& text) {
+  std::map<std::string, HydraulicBoundary> out;
+  for (const auto& [name, body] : named_items(file, key, text)) {
+    HydraulicBoundary b;
+    std::vector<std::string> w;
+    for (const auto& x : core::split_trimmed(body, ' '))
+      if (!x.empty()) w.push_back(x);
+    const std::string type = w.empty() ? "" : w[0];
+    if ((type == "head" || type == "flux") && w.size() == 2) {
+      b.type = type == "head" ? HydraulicBoundary::Type::head : HydraulicBoundary::Type::flux;
+      b.value = number(file, key, "boundary '" + name + "', " + type, w[1]);
+    } else if (type == "seepage" && w.size() == 1) {
+      b.type = HydraulicBoundary::Type::seepage_face;
+    } else if (type == "no_flow" && w.size() == 1) {
+      b.type = HydraulicBoundary::Type::no_flow;
+    } else {
+      throw core::InputError(file, key, "boundary '" + name + "': '" + body +
+                                            "' is not 'head H', 'flux q', 'seepage' or "
+                                            "'no_flow'");
+    }
+    out[name] = b;
+  }
+  return out;
+}
+
 }  // namespace
 
 FemSettings read_settings(const core::Parameters& prm) {
@@ -289,27 +323,13 @@ FemSettings read_settings(const core::Parameters& prm) {
                     : model == "seepage"   ? PorePressureModel::seepage
                                            : PorePressureModel::none;
   const std::string bkey = "fem.seepage.boundaries";
-  for (const auto& [name, body] : named_items(file, bkey, prm.text(bkey))) {
-    HydraulicBoundary b;
-    const auto words = core::split_trimmed(body, ' ');
-    std::vector<std::string> w;
-    for (const auto& x : words)
-      if (!x.empty()) w.push_back(x);
-    const std::string type = w.empty() ? "" : w[0];
-    if ((type == "head" || type == "flux") && w.size() == 2) {
-      b.type = type == "head" ? HydraulicBoundary::Type::head : HydraulicBoundary::Type::flux;
-      b.value = number(file, bkey, "boundary '" + name + "', " + type, w[1]);
-    } else if (type == "seepage" && w.size() == 1) {
-      b.type = HydraulicBoundary::Type::seepage_face;
-    } else if (type == "no_flow" && w.size() == 1) {
-      b.type = HydraulicBoundary::Type::no_flow;
-    } else {
-      throw core::InputError(file, bkey, "boundary '" + name + "': '" + body +
-                                             "' is not 'head H', 'flux q', 'seepage' or "
-                                             "'no_flow'");
-    }
-    s.seepage.boundaries[name] = b;
-  }
+  s.seepage.boundaries = hydraulic_boundaries(file, bkey, prm.text(bkey));
+  const std::string tkey = "fem.seepage.trigger_boundaries";
+  s.seepage.trigger_boundaries = hydraulic_boundaries(file, tkey, prm.text(tkey));
+  if (!s.seepage.trigger_boundaries.empty() && s.pore_pressure != PorePressureModel::seepage)
+    throw core::InputError(file, tkey,
+                           "a seepage trigger needs fem.pore_pressure.model = seepage (the "
+                           "initial state's pore pressure from steady seepage)");
   if (s.pore_pressure == PorePressureModel::seepage) {
     bool has_head = false;
     for (const auto& [name, b] : s.seepage.boundaries)

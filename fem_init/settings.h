@@ -83,6 +83,8 @@ enum class SeepageSolver {
 
 struct SeepageSettings {
   std::map<std::string, HydraulicBoundary> boundaries;  ///< boundary name -> condition
+  /// The second seepage of a failure trigger: conditions that replace those of boundaries.
+  std::map<std::string, HydraulicBoundary> trigger_boundaries;
   SeepageMethod method = SeepageMethod::newton;
   SeepageSolver solver = SeepageSolver::automatic;
   /// Largest number of head dofs the automatic choice solves directly.

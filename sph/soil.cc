@@ -225,6 +225,12 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
                   "load passing to the skeleton as it deforms; the momentum then takes the total "
                   "stress sigma' - u I and the strength the effective stress; none drops it. A "
                   "file without pore pressure (or all zero) is a dry soil whatever this says");
+  s.add_bool(section, "pore_pressure_trigger", true,
+             "failure trigger: with a particle file that holds pore_pressure_trigger (the pore "
+             "pressure of the FEM stage's second seepage, fem.seepage.trigger_boundaries), the "
+             "runout starts with it in place of pore_pressure. The total stress is kept, so the "
+             "effective stress falls by the rise of u (sigma' + (u_trigger - u) I); false: the "
+             "initial pore pressure");
   s.add_real(section, "pore_pressure_time", 0, 0, 1e12, "s",
              "e-folding time tau of pore_pressure = dissipating");
   s.add_real(section, "strength_factor", 1, 0.1, 100, "-",
@@ -294,11 +300,20 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
       throw core::InputError(initial_stress_file_, "stress",
                              "dataset 'stress' (6 values per soil particle) not found");
     const std::string mode = prm.text("sph.soil.pore_pressure");
+    trigger_ = mode != "none" && prm.boolean("sph.soil.pore_pressure_trigger") &&
+               in.has("pore_pressure_trigger");
+    if (trigger_ && !in.has("pore_pressure"))
+      throw core::InputError(initial_stress_file_, "pore_pressure",
+                             "the file holds pore_pressure_trigger but not the initial "
+                             "pore_pressure it replaces");
     if (mode != "none" && in.has("pore_pressure")) {
-      for (double u : in.read_real("pore_pressure")) {
-        if (!std::isfinite(u))
-          throw core::InputError(initial_stress_file_, "pore_pressure", "holds a non-finite value");
-        pore_largest_ = std::max(pore_largest_, std::abs(u));
+      for (const char* name : {"pore_pressure", "pore_pressure_trigger"}) {
+        if (!in.has(name) || (!trigger_ && std::string(name) != "pore_pressure")) continue;
+        for (double u : in.read_real(name)) {
+          if (!std::isfinite(u))
+            throw core::InputError(initial_stress_file_, name, "holds a non-finite value");
+          pore_largest_ = std::max(pore_largest_, std::abs(u));
+        }
       }
       if (pore_largest_ > 0)
         pore_ = mode == "dissipating" ? PorePressure::dissipating : PorePressure::carried;
@@ -366,6 +381,7 @@ void SoilModule::initialize(ParticleSet& ps) {
     const double* u = ps.data(Field::pore_pressure);
     for (std::size_t i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) s[6 * i + c] -= u[i];
+    if (trigger_) start_with_trigger_pore_pressure(ps);
     std::ostringstream m;
     m << "sph.soil: the pore pressure of " << initial_stress_file_ << " (up to " << pore_largest_
       << " Pa) is "
@@ -481,53 +497,65 @@ void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) {
 }
 
 void SoilModule::read_initial_stress(ParticleSet& ps) const {
-  const std::string& path = initial_stress_file_;
-  core::Hdf5Reader in(path);
-  if (!in.has("stress"))
-    throw core::InputError(path, "stress",
+  if (!core::Hdf5Reader(initial_stress_file_).has("stress"))
+    throw core::InputError(initial_stress_file_, "stress",
                            "dataset 'stress' (6 values per soil particle) not found");
-  const std::vector<double> data = in.read_real("stress");
-  // Soil particles in id order.
-  std::vector<std::pair<std::int32_t, std::size_t>> soil;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind()[i] == Kind::fluid) soil.emplace_back(ps.id()[i], i);
-  std::sort(soil.begin(), soil.end());
-  if (data.size() != 6 * soil.size()) {
-    std::ostringstream m;
-    m << "dataset 'stress' holds " << data.size() << " values; the scene has " << soil.size()
-      << " soil particles, so " << 6 * soil.size() << " are needed";
-    throw core::InputError(path, "stress", m.str());
-  }
-  double* s = ps.data(Field::stress);
-  for (std::size_t k = 0; k < soil.size(); ++k)
-    for (int c = 0; c < 6; ++c) {
-      const double v = data[6 * k + c];
-      if (!std::isfinite(v)) throw core::InputError(path, "stress", "holds a non-finite value");
-      s[6 * soil[k].second + c] = v;
-    }
+  const std::vector<double> s = read_particle_values(ps, "stress", 6);
+  std::copy(s.begin(), s.end(), ps.data(Field::stress));
 }
 
 std::vector<double> SoilModule::read_particle_values(const ParticleSet& ps,
-                                                     const std::string& dataset) const {
+                                                     const std::string& dataset,
+                                                     int per_particle) const {
   const std::vector<double> data = core::Hdf5Reader(initial_stress_file_).read_real(dataset);
+  // The file lists the soil particles in id order.
   std::vector<std::pair<std::int32_t, std::size_t>> soil;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.kind()[i] == Kind::fluid) soil.emplace_back(ps.id()[i], i);
   std::sort(soil.begin(), soil.end());
-  if (data.size() != soil.size()) {
+  const std::size_t per = static_cast<std::size_t>(per_particle);
+  if (data.size() != per * soil.size()) {
     std::ostringstream m;
     m << "dataset '" << dataset << "' holds " << data.size() << " values; the scene has "
-      << soil.size() << " soil particles";
+      << soil.size() << " soil particles, so " << per * soil.size() << " are needed";
     throw core::InputError(initial_stress_file_, dataset, m.str());
   }
-  std::vector<double> out(ps.size(), 0.0);
-  for (std::size_t k = 0; k < soil.size(); ++k) out[soil[k].second] = data[k];
+  std::vector<double> out(per * ps.size(), 0.0);
+  for (std::size_t k = 0; k < soil.size(); ++k)
+    for (std::size_t c = 0; c < per; ++c) {
+      const double v = data[per * k + c];
+      if (!std::isfinite(v))
+        throw core::InputError(initial_stress_file_, dataset, "holds a non-finite value");
+      out[per * soil[k].second + c] = v;
+    }
   return out;
 }
 
 void SoilModule::read_pore_pressure(ParticleSet& ps) const {
   const std::vector<double> u = read_particle_values(ps, "pore_pressure");
   std::copy(u.begin(), u.end(), ps.data(Field::pore_pressure));
+}
+
+void SoilModule::start_with_trigger_pore_pressure(ParticleSet& ps) const {
+  // The total stress sigma' - u I stays: the rise of u comes off the effective stress.
+  const std::vector<double> trigger = read_particle_values(ps, "pore_pressure_trigger");
+  double* u = ps.data(Field::pore_pressure);
+  double largest_rise = 0, largest_fall = 0;
+  long raised = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::fluid) continue;
+    const double rise = trigger[i] - u[i];
+    largest_rise = std::max(largest_rise, rise);
+    largest_fall = std::max(largest_fall, -rise);
+    raised += rise > 0 ? 1 : 0;
+    u[i] = trigger[i];
+  }
+  std::ostringstream m;
+  m << "sph.soil: the runout starts with the trigger's pore pressure (pore_pressure_trigger of "
+    << initial_stress_file_ << ", sph.soil.pore_pressure_trigger): raised at " << raised
+    << " particles, by up to " << largest_rise << " Pa (lowered by up to " << largest_fall
+    << " Pa), the total stress kept";
+  core::Log::info(m.str());
 }
 
 void SoilModule::soften_residual_zone(ParticleSet& ps) {
@@ -537,7 +565,10 @@ void SoilModule::soften_residual_zone(ParticleSet& ps) {
                                                                : "saturated";
   std::vector<double> value;
   if (residual_zone_ != ResidualZone::all) {
-    const char* dataset = residual_zone_ == ResidualZone::plastic ? "plastic_strain" : "pore_pressure";
+    // The saturated zone is the one the runout starts with: the trigger's, when it has one.
+    const char* dataset = residual_zone_ == ResidualZone::plastic ? "plastic_strain"
+                          : trigger_                              ? "pore_pressure_trigger"
+                                                                  : "pore_pressure";
     if (initial_stress_file_.empty() || !core::Hdf5Reader(initial_stress_file_).has(dataset))
       throw core::InputError(source_file_, "sph.soil.residual_zone",
                              std::string(name) + " needs the dataset '" + dataset +

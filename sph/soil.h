@@ -103,10 +103,14 @@ class SoilModule : public Module {
   void read_initial_stress(ParticleSet& particles) const;
   /// Field::pore_pressure from the file's dataset pore_pressure (soil particles in id order).
   void read_pore_pressure(ParticleSet& particles) const;
-  /// One value per soil particle of a dataset of the particle file, by particle index (the
-  /// file holds them in id order; walls get 0). Throws InputError naming the file and dataset.
+  /// u <- the file's pore_pressure_trigger, the total stress kept (the seepage trigger).
+  void start_with_trigger_pore_pressure(ParticleSet& ps) const;
+  /// per_particle values per soil particle of a dataset of the particle file, by particle
+  /// index (the file holds them in id order; walls get 0). Throws InputError naming the file
+  /// and dataset for a wrong size or a non-finite value.
   std::vector<double> read_particle_values(const ParticleSet& particles,
-                                           const std::string& dataset) const;
+                                           const std::string& dataset,
+                                           int per_particle = 1) const;
   /// sph.soil.residual_zone: sets the plastic strain of the particles in the zone (of materials
   /// with softening) to the end of their softening, and logs how many.
   void soften_residual_zone(ParticleSet& particles);
@@ -143,6 +147,7 @@ class SoilModule : public Module {
   PorePressure pore_ = PorePressure::none;
   double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
   double pore_largest_ = 0;      ///< largest |u| of the file [Pa]
+  bool trigger_ = false;         ///< the runout starts with pore_pressure_trigger
   /// sph.soil.residual_zone: where the particles start fully softened (a failure trigger).
   enum class ResidualZone { none, all, plastic, saturated };
   ResidualZone residual_zone_ = ResidualZone::none;

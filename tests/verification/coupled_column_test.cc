@@ -228,3 +228,88 @@ TEST(CoupledColumn, APorePressureRuleThatCannotHoldIsAnInputErrorNamingTheKey) {
   const std::string wall = message("sph.soil.wall_condition=friction", "wall");
   EXPECT_NE(wall.find("sph.soil.wall_condition"), std::string::npos) << wall;
 }
+
+TEST(CoupledColumn, ASeepageTriggerRaisesThePorePressureAndKeepsTheTotalStress) {
+  // The K0 column with steady seepage from a head of 6 m at its base (no flow elsewhere: a
+  // uniform head, u = rho_w g (6 - y) below 6 m) and a trigger that raises it to 8 m
+  // (fem.seepage.trigger_boundaries): the at-rest check runs the initial state, the runout
+  // starts with u = rho_w g (8 - y) and the same total stress, so sigma' falls by the rise.
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-trigger");
+  const std::vector<std::string> wet = {
+      "fem.materials=soil: rho = 2000, E = 1e7, nu = 0.3, k_h = 1e-5, k_v = 1e-5, g_a = 2, "
+      "g_n = 2",
+      "fem.pore_pressure.model=seepage", "fem.seepage.boundaries=base: head 6",
+      "fem.seepage.trigger_boundaries=base: head 8", "coupling.at_rest_time=1",
+      "sph.end_time=0.01"};
+  const SceneRun run = run_scene_case(options, "coupled-k0-column.prm", wet, "trigger");
+  ASSERT_EQ(run.status, 0);
+  const double rho = 2000, rho_w = 1000, g = 9.81, H = 10, dp = 0.25;
+  // The FEM stage: the largest rise is the 2 m of head below the first water table (above it
+  // the suction S u of the first state is smaller than u), to the seepage tolerance.
+  std::ifstream in(run.output_dir + "/run.json");
+  const auto record = nlohmann::json::parse(in)["stages"]["fem"]["seepage trigger"];
+  EXPECT_NEAR(record["largest rise of the pore pressure [Pa]"].get<double>(), rho_w * g * 2,
+              1e-6 * rho_w * g * 2);
+  // The runout: u of the trigger (a linear field, mapped exactly), and the total vertical stress
+  // still the full weight above each particle (within the 2 % of the wet column).
+  const auto& ps = run.scene->sph_stage()->particles();
+  const double* u = ps.data(geohazard::sph::Field::pore_pressure);
+  const double* x0 = ps.data(geohazard::sph::Field::initial_position);
+  const double* s = ps.data(geohazard::sph::Field::stress);
+  double u_error = 0, sv_error = 0;
+  std::size_t below = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != geohazard::sph::Kind::fluid) continue;
+    const double y = x0[2 * i + 1];
+    if (y < 8) {
+      ++below;
+      u_error = std::max(u_error, std::abs(u[i] - rho_w * g * (8 - y)) / (rho_w * g * 8));
+    }
+    if (H - y > 3 * dp)
+      sv_error = std::max(sv_error, std::abs(s[6 * i + 1] + rho * g * (H - y)) / (rho * g * (H - y)));
+  }
+  EXPECT_EQ(below, 4u * 32u);
+  EXPECT_LT(u_error, 1e-6);
+  EXPECT_LT(sv_error, 0.02);
+  // Both pore pressures are in the particle file; with the trigger turned off the runout starts
+  // with the first one.
+  const geohazard::core::Hdf5Reader file(run.output_dir + "/coupling/particles_t0.h5");
+  EXPECT_TRUE(file.has("pore_pressure"));
+  EXPECT_TRUE(file.has("pore_pressure_trigger"));
+  const SceneRun off = run_scene_case(options, "coupled-k0-column.prm",
+                                      joined(wet, {"sph.soil.pore_pressure_trigger=false"}), "off");
+  ASSERT_EQ(off.status, 0);
+  // The at-rest check ran the state before the trigger in both: the same drift to the last
+  // digit (2.7 %: the suction above the water table, which the hydrostatic column lacks).
+  const double drift = at_rest(run)["largest stress drift / |sigma_v| (below 3 dp)"].get<double>();
+  EXPECT_GT(drift, 0.0);
+  EXPECT_EQ(drift, at_rest(off)["largest stress drift / |sigma_v| (below 3 dp)"].get<double>());
+  const auto& po = off.scene->sph_stage()->particles();
+  const double* uo = po.data(geohazard::sph::Field::pore_pressure);
+  const double* xo = po.data(geohazard::sph::Field::initial_position);
+  for (std::size_t i = 0; i < po.n_active(); ++i)
+    if (po.kind()[i] == geohazard::sph::Kind::fluid && xo[2 * i + 1] < 6)
+      EXPECT_NEAR(uo[i], rho_w * g * (6 - xo[2 * i + 1]), 1e-6 * rho_w * g * 6);
+}
+
+TEST(CoupledColumn, ASeepageTriggerWithoutItsSeepageOrOnAnUnknownCurveIsAnInputError) {
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-trigger-bad");
+  auto message = [&](const std::vector<std::string>& keys, const std::string& name) {
+    try {
+      run_scene_case(options, "coupled-k0-column.prm", keys, name);
+    } catch (const geohazard::core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string dry = message({"fem.seepage.trigger_boundaries=base: head 8"}, "dry");
+  EXPECT_NE(dry.find("fem.seepage.trigger_boundaries"), std::string::npos) << dry;
+  EXPECT_NE(dry.find("fem.pore_pressure.model = seepage"), std::string::npos) << dry;
+  const std::string unknown = message(
+      {"fem.materials=soil: rho = 2000, E = 1e7, nu = 0.3, k_h = 1e-5, k_v = 1e-5, g_a = 2, g_n = 2",
+       "fem.pore_pressure.model=seepage", "fem.seepage.boundaries=base: head 6",
+       "fem.seepage.trigger_boundaries=crest: head 8"},
+      "unknown");
+  EXPECT_NE(unknown.find("fem.seepage.trigger_boundaries"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("crest"), std::string::npos) << unknown;
+}
