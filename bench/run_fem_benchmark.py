@@ -26,6 +26,8 @@ import sys
 import tempfile
 import time
 
+from doc_section import write_doc_section
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(REPO, "bench", "dumpsite-fem.prm")
 CSV = os.path.join(REPO, "bench", "fem_results.csv")
@@ -151,14 +153,7 @@ def main():
             lines.append("  - geostatic slope of each round alone: %s (median %.3f)" % (
                 ", ".join("%.3f" % x for x in per_round), statistics.median(per_round)))
     lines += ["", END]
-    text = open(DOC).read() if os.path.exists(DOC) else ""
-    block = "\n".join(lines)
-    if BEGIN in text and END in text:
-        text = text[:text.index(BEGIN)] + block + text[text.index(END) + len(END):]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    with open(DOC, "w") as f:
-        f.write(text)
+    write_doc_section(DOC, BEGIN, END, "\n".join(lines))
     print("wrote %s and %s" % (CSV, DOC))
     return 0
 

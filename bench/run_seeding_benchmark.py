@@ -21,10 +21,11 @@ import csv
 import datetime
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
+
+from doc_section import write_doc_section
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(REPO, "bench", "seeding.prm")
@@ -97,13 +98,7 @@ def main():
             r["threads"], format(r["cells"], ","), format(r["particles"], ","), r["read_s"],
             r["seed_map_s"], r["write_s"], r["coupling_s"]))
     lines += ["", END]
-    block = "\n".join(lines) + "\n"
-    text = open(DOC).read() if os.path.exists(DOC) else ""
-    pattern = re.compile(re.escape(BEGIN) + ".*?" + re.escape(END) + "\n?", re.S)
-    text = pattern.sub(lambda _: block, text) if pattern.search(text) else \
-        text.rstrip() + "\n\n" + block
-    with open(DOC, "w") as f:
-        f.write(text)
+    write_doc_section(DOC, BEGIN, END, "\n".join(lines))
     print("wrote %s and %s" % (CSV, DOC))
     return 0
 

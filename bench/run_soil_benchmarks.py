@@ -40,12 +40,12 @@ other processes during the run ('other load'), as run_benchmarks.py does.
 import argparse
 import datetime
 import os
-import re
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_benchmarks as rb  # noqa: E402  (the runner, CSV columns and formatting)
+from doc_section import write_doc_section  # noqa: E402
 
 REPO = rb.REPO
 SOIL_SCENE = os.path.join(REPO, "pipelines", "scenes", "bui-collapse.prm")
@@ -174,14 +174,7 @@ def section(rows, args, started, pairs):
 
 def write_section(path, text):
     """Replaces the soil section of path (or appends it), leaving the rest as it is."""
-    old = open(path).read() if os.path.exists(path) else ""
-    pattern = re.compile(re.escape(BEGIN) + ".*?" + re.escape(END) + "\n?", re.S)
-    new = pattern.sub(lambda _: text, old) if pattern.search(old) else \
-        old.rstrip("\n") + "\n\n" + text
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(new)
-    os.replace(tmp, path)
+    write_doc_section(path, BEGIN, END, text)
 
 
 def main():
