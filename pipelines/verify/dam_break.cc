@@ -5,12 +5,12 @@
 
 #include "core/log.h"
 #include "core/time_series.h"
+#include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
 
 namespace geohazard::pipelines {
 
 namespace {
-constexpr double g = 9.81;
 /// Target of the issue at the finest level: front within 5% for 1 <= T <= 3.
 constexpr double target = 0.05;
 }  // namespace
@@ -45,6 +45,7 @@ DamBreakLevel run_dam_break_level(const VerifyOptions& options, const DamBreakSe
   const CaseRun run = run_case(options, options.scenes_dir + "/" + setup.scene, overrides,
                                setup.name + "-level" + std::to_string(level));
   DamBreakLevel out;
+  const double g = run.scene->parameters().real("sph.gravity");
   const double t_scale = std::sqrt(2.0 * g / setup.a);
   for (const auto& row : run.summary) {
     out.T.push_back(row[0] * t_scale);

@@ -5,6 +5,7 @@
 
 #include "core/log.h"
 #include "fem_init/fem_stage.h"
+#include "fem_init/settings.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
 
@@ -18,6 +19,8 @@ constexpr double target = 1e-8;
 struct ColumnRun {
   nlohmann::ordered_json record;
   double error = 0;
+  double gravity = 0;                    ///< fem.gravity of the scene [m/s^2]
+  fem_init::MaterialProperties material;  ///< the column's (its only) material
 };
 
 ColumnRun run_column(const VerifyOptions& options, int level, const std::string& method) {
@@ -28,10 +31,12 @@ ColumnRun run_column(const VerifyOptions& options, int level, const std::string&
   Scene& scene = *run.scene;
   ColumnRun out;
   out.record = run.record;
-  const auto& prm = scene.parameters();
-  const double g = prm.real("fem.gravity");
-  // The column of fem-k0-column.prm: H = 10 m, rho = 2000 kg/m^3, nu = 0.3.
-  const double H = 10.0, rho = 2000.0, nu = 0.3, K0 = nu / (1 - nu);
+  // The physical constants are the scene's; the height is the mesh's (k0_column.geo).
+  const fem_init::FemSettings settings = fem_init::read_settings(scene.parameters());
+  out.gravity = settings.gravity;
+  out.material = settings.materials.at(0);
+  const double g = out.gravity, H = 10.0, rho = out.material.rho, nu = out.material.nu;
+  const double K0 = nu / (1 - nu);
   const double scale = rho * g * H;
   const std::vector<double> q = scene.fem_stage()->quadrature_stresses();
   for (std::size_t i = 0; i + 6 < q.size() + 1; i += 7) {
@@ -54,7 +59,8 @@ K0ColumnLevel run_k0_column_level(const VerifyOptions& options, int level) {
   l.wall_seconds = gravity.record["wall time solve [s]"].get<double>();
   l.gravity_error = gravity.error;
   l.k0_error = k0.error;
-  const double H = 10.0, rho = 2000.0, E = 1e7, nu = 0.3, g = 9.81;
+  const double H = 10.0, rho = gravity.material.rho, E = gravity.material.E;
+  const double nu = gravity.material.nu, g = gravity.gravity;
   const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
   const double settlement = rho * g * H * H / (2 * M);
   l.settlement_error =
