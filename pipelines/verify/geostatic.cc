@@ -1,6 +1,7 @@
 #include "pipelines/verify/geostatic.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/log.h"
@@ -19,6 +20,7 @@ constexpr double target = 1e-8;
 struct ColumnRun {
   nlohmann::ordered_json record;
   double error = 0;
+  std::vector<double> stresses;          ///< FemStage::quadrature_stresses()
   double gravity = 0;                    ///< fem.gravity of the scene [m/s^2]
   fem_init::MaterialProperties material;  ///< the column's (its only) material
 };
@@ -38,7 +40,8 @@ ColumnRun run_column(const VerifyOptions& options, int level, const std::string&
   const double g = out.gravity, H = 10.0, rho = out.material.rho, nu = out.material.nu;
   const double K0 = nu / (1 - nu);
   const double scale = rho * g * H;
-  const std::vector<double> q = scene.fem_stage()->quadrature_stresses();
+  out.stresses = scene.fem_stage()->quadrature_stresses();
+  const std::vector<double>& q = out.stresses;
   for (std::size_t i = 0; i + 6 < q.size() + 1; i += 7) {
     const double sv = -rho * g * (H - q[i + 1]);
     const double exact[4] = {K0 * sv, sv, K0 * sv, 0.0};
@@ -59,13 +62,26 @@ K0ColumnLevel run_k0_column_level(const VerifyOptions& options, int level) {
   l.wall_seconds = gravity.record["wall time solve [s]"].get<double>();
   l.gravity_error = gravity.error;
   l.k0_error = k0.error;
+  // The K0 procedure (stress from the overburden) against gravity loading (a finite-element
+  // solve) at the same points: two computations that share no code but the mesh.
+  const double scale = gravity.material.rho * gravity.gravity * 10.0;
+  if (gravity.stresses.size() != k0.stresses.size())
+    l.k0_vs_gravity = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 6 < gravity.stresses.size() + 1; i += 7) {
+    if (k0.stresses[i] != gravity.stresses[i] || k0.stresses[i + 1] != gravity.stresses[i + 1])
+      l.k0_vs_gravity = std::numeric_limits<double>::infinity();  // not the same points
+    for (int k = 2; k < 6; ++k)
+      l.k0_vs_gravity = std::max(
+          l.k0_vs_gravity, std::abs(k0.stresses[i + k] - gravity.stresses[i + k]) / scale);
+  }
   const double H = 10.0, rho = gravity.material.rho, E = gravity.material.E;
   const double nu = gravity.material.nu, g = gravity.gravity;
   const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
   const double settlement = rho * g * H * H / (2 * M);
   l.settlement_error =
       std::abs(gravity.record["max nodal displacement [m]"].get<double>() - settlement) / settlement;
-  l.passed = l.gravity_error <= target && l.k0_error <= target && l.settlement_error <= target;
+  l.passed = l.gravity_error <= target && l.k0_error <= target && l.k0_vs_gravity <= target &&
+             l.settlement_error <= target;
   return l;
 }
 
@@ -75,18 +91,20 @@ int verify_fem_k0_column(const VerifyOptions& options) {
   for (int k = 0; k < options.levels; ++k) {
     const K0ColumnLevel l = run_k0_column_level(options, k);
     rows.push_back({double(k), double(l.cells), double(l.dofs), l.wall_seconds, l.gravity_error,
-                    l.k0_error, l.settlement_error, l.passed ? 1.0 : 0.0});
+                    l.k0_error, l.k0_vs_gravity, l.settlement_error, l.passed ? 1.0 : 0.0});
     std::ostringstream m;
     m << "  fem-k0-column level " << k << ": " << l.cells << " cells, " << l.dofs << " dofs, "
       << l.wall_seconds << " s, stress error gravity " << l.gravity_error << ", K0 procedure "
-      << l.k0_error << ", settlement " << l.settlement_error;
+      << l.k0_error << ", K0 against gravity loading " << l.k0_vs_gravity << ", settlement "
+      << l.settlement_error;
     core::Log::info(m.str());
     passed = passed && l.passed;
   }
   write_table(options.output_dir + "/fem-k0-column.csv",
               {"level", "cells", "dofs", "wall [s]",
                "error (max |sigma - exact|/(rho g H), gravity loading)",
-               "error K0 procedure", "settlement error", "passed"},
+               "error K0 procedure", "K0 procedure against gravity loading",
+               "settlement error", "passed"},
               rows);
   return passed ? 0 : 1;
 }

@@ -14,6 +14,8 @@ struct K0ColumnLevel {
   double wall_seconds = 0;     ///< gravity-loading solve [s]
   double gravity_error = 0;    ///< max |sigma_ij - exact_ij| / (rho g H) at the quadrature points
   double k0_error = 0;         ///< same for the K0 procedure
+  /// max |sigma_ij(K0 procedure) - sigma_ij(gravity loading)| / (rho g H) at the same points
+  double k0_vs_gravity = 0;
   double settlement_error = 0; ///< |u_top - rho g H^2/(2M)| / (rho g H^2/(2M))
   bool passed = false;
 };

@@ -23,6 +23,9 @@ TEST(K0Column, StressesMatchTheLinearClosedFormTo1e8) {
     // what remains is the CG tolerance of 1e-12 and round-off.
     EXPECT_LT(l.gravity_error, 1e-8) << "level " << level;
     EXPECT_LT(l.k0_error, 1e-8) << "level " << level;
+    // The K0 procedure's error above is its closed form against the same closed form (0 to
+    // round-off); the check that can fail is against the independent gravity loading.
+    EXPECT_LT(l.k0_vs_gravity, 1e-8) << "level " << level;
     EXPECT_LT(l.settlement_error, 1e-8) << "level " << level;
   }
 }
