@@ -109,6 +109,9 @@ AtRestResult check_at_rest(const core::Parameters& scene, const SeededParticles&
   prm.set("sph.soil.strength_factor", "1");
   prm.set("sph.soil.residual_zone", "none");
   prm.set("sph.soil.pore_pressure_trigger", "false");
+  // The check settles for its whole time: the runout's stop at a small share of the peak
+  // kinetic energy would end it as soon as the first transient has rung down.
+  prm.set("sph.stop_kinetic_fraction", "0");
   if (damping > 0) {
     c.precision(17);
     c << damping;

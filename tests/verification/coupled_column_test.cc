@@ -75,6 +75,23 @@ TEST(CoupledColumn, TheAtRestCheckReportsTheDriftAndCanStopTheRunout) {
   EXPECT_TRUE(std::filesystem::exists(fail.output_dir + "/coupling/at_rest/sph/summary.csv"));
 }
 
+TEST(CoupledColumn, TheAtRestCheckSettlesForItsWholeTimeWhateverStopsTheRunout) {
+  // sph.stop_kinetic_fraction ends a runout once its kinetic energy has fallen below a share of
+  // its peak; the at-rest check must not take it, or it ends as soon as the first transient of
+  // the mapped column has rung down (at 0.30 s of 1 s here, before the check kept its time).
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-k0-column-at-rest-time");
+  const SceneRun run = run_scene_case(
+      options, "coupled-k0-column.prm",
+      {"coupling.at_rest_time=1", "sph.stop_kinetic_fraction=0.01", "sph.end_time=0.01"}, "time");
+  ASSERT_EQ(run.status, 0);
+  std::ifstream summary(run.output_dir + "/coupling/at_rest/sph/summary.csv");
+  std::string line, last;
+  while (std::getline(summary, line))
+    if (!line.empty() && line[0] != '#') last = line;
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), 1.0, 1e-6) << last;
+  EXPECT_DOUBLE_EQ(at_rest(run)["settling time [s]"].get<double>(), 1.0);
+}
+
 TEST(CoupledColumn, AWetColumnCarriesItsPorePressureAndStaysAtRest) {
   // The K0 column with a hydrostatic water table at 6 m (fem.pore_pressure): the FEM state holds
   // the effective stress and u = rho_w g (6 - y). Carried into SPH, the particles hold the
