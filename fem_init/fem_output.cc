@@ -19,7 +19,8 @@ namespace geohazard::fem_init {
 using namespace dealii;
 
 void write_fields(const std::string& directory, const Geostatic& geostatic,
-                  const Seepage* seepage) {
+                  const Seepage* seepage, const Seepage* trigger,
+                  const std::vector<double>* trigger_pore_pressure) {
   const auto& dof = geostatic.dof_handler();
   const auto& tria = dof.get_triangulation();
   const unsigned n_q = geostatic.quadrature().size();
@@ -100,6 +101,13 @@ void write_fields(const std::string& directory, const Geostatic& geostatic,
     out.add_data_vector(seepage->dof_handler(), seepage->head(), "total_head [m]");
     out.add_data_vector(saturation_out, "saturation [-]", DataOut<2>::type_cell_data);
     out.add_data_vector(psi_out, "pressure_head [m]", DataOut<2>::type_cell_data);
+  }
+  Vector<float> trigger_pressure;
+  if (trigger && trigger_pore_pressure) {
+    trigger_pressure = cell_average(*trigger_pore_pressure);
+    out.add_data_vector(trigger->dof_handler(), trigger->head(), "trigger_total_head [m]");
+    out.add_data_vector(trigger_pressure, "trigger_pore_pressure [Pa]",
+                        DataOut<2>::type_cell_data);
   }
   out.build_patches(geostatic.dof_handler().get_fe().degree);
 

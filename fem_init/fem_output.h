@@ -15,9 +15,12 @@ namespace geohazard::fem_init {
 /// deviatoric stress q [Pa], pore pressure [Pa], material id and MPI rank; with a seepage
 /// solution also the total head [m] (nodal), pressure head [m] and saturation [-]; after
 /// elasto-plastic loading the plastic strain eps_p [-]; after strength reduction the
-/// mechanism (fos_displacement [m], fos_plastic_strain [-] of the stable trial nearest failure).
+/// mechanism (fos_displacement [m], fos_plastic_strain [-] of the stable trial nearest failure);
+/// with a seepage trigger its total head [m] (nodal) and pore pressure [Pa] (cell averages of
+/// trigger_pore_pressure, at the quadrature points of the geostatic stage).
 void write_fields(const std::string& directory, const Geostatic& geostatic,
-                  const Seepage* seepage);
+                  const Seepage* seepage, const Seepage* trigger = nullptr,
+                  const std::vector<double>* trigger_pore_pressure = nullptr);
 
 /// Writes the state the coupling stage reads, directory/fem_state.h5 (format in
 /// fem_init/fem_state.h), gathered on rank 0 with the cells in an order that does not depend on

@@ -287,7 +287,8 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
                                    std::filesystem::copy_options::overwrite_existing);
   }
   mpi_barrier();
-  write_fields(dir, *m.geostatic, m.seepage.get());
+  write_fields(dir, *m.geostatic, m.seepage.get(), m.trigger.get(),
+               m.trigger ? &trigger_pressure : nullptr);
   std::map<unsigned, std::string> material_names;
   for (const auto& [id, mat] : m.materials) material_names[id] = mat.name;
   write_state(dir, *m.geostatic, m.seepage.get(), material_names, m.settings,

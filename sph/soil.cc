@@ -307,8 +307,9 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
                              "the file holds pore_pressure_trigger but not the initial "
                              "pore_pressure it replaces");
     if (mode != "none" && in.has("pore_pressure")) {
-      for (const char* name : {"pore_pressure", "pore_pressure_trigger"}) {
-        if (!in.has(name) || (!trigger_ && std::string(name) != "pore_pressure")) continue;
+      std::vector<std::string> datasets = {"pore_pressure"};
+      if (trigger_) datasets.push_back("pore_pressure_trigger");
+      for (const std::string& name : datasets) {
         for (double u : in.read_real(name)) {
           if (!std::isfinite(u))
             throw core::InputError(initial_stress_file_, name, "holds a non-finite value");

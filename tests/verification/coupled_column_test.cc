@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "pipelines/verify/case_runner.h"
@@ -267,6 +268,11 @@ TEST(CoupledColumn, ASeepageTriggerRaisesThePorePressureAndKeepsTheTotalStress) 
   const auto record = nlohmann::json::parse(in)["stages"]["fem"]["seepage trigger"];
   EXPECT_NEAR(record["largest rise of the pore pressure [Pa]"].get<double>(), rho_w * g * 2,
               1e-6 * rho_w * g * 2);
+  // ParaView shows the trigger's head and pore pressure beside the first state's.
+  std::ifstream pvtu_file(run.output_dir + "/fem/fem_0000.pvtu");
+  const std::string pvtu((std::istreambuf_iterator<char>(pvtu_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(pvtu.find("trigger_pore_pressure [Pa]"), std::string::npos);
+  EXPECT_NE(pvtu.find("trigger_total_head [m]"), std::string::npos);
   // The runout: u of the trigger (a linear field, mapped exactly), and the total vertical stress
   // still the full weight above each particle (within the 2 % of the wet column).
   const auto& ps = run.scene->sph_stage()->particles();
