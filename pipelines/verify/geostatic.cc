@@ -16,6 +16,8 @@ namespace {
 /// The exact stress is linear and the degree-2 displacement holds it: only round-off and the
 /// CG tolerance (1e-12) remain, so the issue asks for 1e-8 relative.
 constexpr double target = 1e-8;
+/// Height of the column of meshes/verification/k0_column.geo [m].
+constexpr double column_height = 10.0;
 
 struct ColumnRun {
   nlohmann::ordered_json record;
@@ -33,11 +35,12 @@ ColumnRun run_column(const VerifyOptions& options, int level, const std::string&
   Scene& scene = *run.scene;
   ColumnRun out;
   out.record = run.record;
-  // The physical constants are the scene's; the height is the mesh's (k0_column.geo).
+  // The physical constants are the scene's; the height is the mesh's.
   const fem_init::FemSettings settings = fem_init::read_settings(scene.parameters());
   out.gravity = settings.gravity;
   out.material = settings.materials.at(0);
-  const double g = out.gravity, H = 10.0, rho = out.material.rho, nu = out.material.nu;
+  const double g = out.gravity, H = column_height, rho = out.material.rho;
+  const double nu = out.material.nu;
   const double K0 = nu / (1 - nu);
   const double scale = rho * g * H;
   out.stresses = scene.fem_stage()->quadrature_stresses();
@@ -64,7 +67,7 @@ K0ColumnLevel run_k0_column_level(const VerifyOptions& options, int level) {
   l.k0_error = k0.error;
   // The K0 procedure (stress from the overburden) against gravity loading (a finite-element
   // solve) at the same points: two computations that share no code but the mesh.
-  const double scale = gravity.material.rho * gravity.gravity * 10.0;
+  const double scale = gravity.material.rho * gravity.gravity * column_height;
   if (gravity.stresses.size() != k0.stresses.size())
     l.k0_vs_gravity = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 6 < gravity.stresses.size() + 1; i += 7) {
@@ -74,7 +77,7 @@ K0ColumnLevel run_k0_column_level(const VerifyOptions& options, int level) {
       l.k0_vs_gravity = std::max(
           l.k0_vs_gravity, std::abs(k0.stresses[i + k] - gravity.stresses[i + k]) / scale);
   }
-  const double H = 10.0, rho = gravity.material.rho, E = gravity.material.E;
+  const double H = column_height, rho = gravity.material.rho, E = gravity.material.E;
   const double nu = gravity.material.nu, g = gravity.gravity;
   const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
   const double settlement = rho * g * H * H / (2 * M);
