@@ -201,6 +201,7 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
     r = assemble(load, true);
   }
   const double target = settings_.plasticity.tolerance * load * load_norm_;
+  ResidualHistory history;  // an exact cycle ends the increment at once
   for (int it = 0; it < settings_.plasticity.max_iterations; ++it) {
     if (Utilities::MPI::max(core::interrupt_requested() ? 1 : 0, comm_) > 0)
       throw core::Interrupted("fem: interrupted in the elasto-plastic loading at load fraction " +
@@ -232,13 +233,17 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
       }
       step *= 0.5;
     }
-    if (std::isfinite(r) && r > target) assemble(load, true);
     if (core::Log::level() == core::Log::Level::verbose) {
       std::ostringstream m;
       m << "  load " << load << " iteration " << it << ": residual / load " << r / (load * load_norm_)
         << " (line search step " << step << ")";
       core::Log::detail(m.str());
     }
+    if (r > target && history.repeats(r)) {
+      ++cycles_;
+      return false;
+    }
+    if (std::isfinite(r) && r > target) assemble(load, true);
   }
   return std::isfinite(r) && r <= target;
 }
@@ -257,6 +262,7 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stif
   load_norm_ = assemble(1.0, false);  // stress free: the residual is the external load
 
   LoadingResult result;
+  cycles_ = 0;
   const PlasticitySettings& ps = settings_.plasticity;
   const double initial = 1.0 / ps.load_steps;
   const double smallest = initial / std::pow(2.0, ps.max_step_cuts);
@@ -298,6 +304,7 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stif
     d_lambda *= 0.5;
     ++result.step_cuts;
   }
+  result.cycles = cycles_;
   result.converged = lambda >= 1.0 - 1e-12;
   result.load_fraction = load_norm_ > 0 ? lambda : 1.0;
   u_ = u_owned_;

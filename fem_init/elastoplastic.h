@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "fem_init/residual_history.h"
 #include "fem_init/settings.h"
 #include "materials/mohr_coulomb.h"
 
@@ -35,6 +36,8 @@ struct LoadingResult {
   unsigned increments = 0;     ///< converged increments
   unsigned iterations = 0;     ///< Newton iterations, all increments
   unsigned step_cuts = 0;      ///< halvings of increments
+  /// Increments given up before max_iterations because their residuals repeated exactly.
+  unsigned cycles = 0;
   double max_displacement = 0; ///< max nodal |u_i| of the last converged state [m]
   double yielding_share = 0;   ///< share of quadrature points on the yield surface [-]
   /// Current stiffness parameter of the last converged increment (Bergan et al. 1978):
@@ -109,6 +112,7 @@ class ElastoPlasticLoading {
   std::vector<unsigned char> yielding_;  ///< per quadrature point, of the trial states
   std::vector<unsigned char> yielded_;   ///< per quadrature point, of the converged states
   double load_norm_ = 0;                 ///< |external load| at lambda = 1
+  unsigned cycles_ = 0;                  ///< increments given up on a cycle, this loading
 };
 
 }  // namespace geohazard::fem_init

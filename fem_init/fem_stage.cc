@@ -297,12 +297,12 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   if (m.settings.factor_of_safety.enabled && mpi_rank() == 0) {
     std::ostringstream csv;
     csv << "factor,stable,converged,load_fraction,increments,newton_iterations,step_cuts,"
-           "max_displacement_m,yielding_share,stiffness_ratio,wall_s\n";
+           "cycles,max_displacement_m,yielding_share,stiffness_ratio,wall_s\n";
     csv.precision(10);
     for (const auto& t : fos.trials)
       csv << t.factor << ',' << (t.stable ? 1 : 0) << ',' << (t.converged ? 1 : 0) << ','
           << t.load_fraction << ','
-          << t.increments << ',' << t.iterations << ',' << t.step_cuts << ','
+          << t.increments << ',' << t.iterations << ',' << t.step_cuts << ',' << t.cycles << ','
           << t.max_displacement << ',' << t.yielding_share << ',' << t.stiffness_ratio << ','
           << t.seconds << '\n';
     core::write_file_atomically(dir + "/factor_of_safety.csv", csv.str());
@@ -339,6 +339,7 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
     pl["load increments"] = s.load_increments;
     pl["newton iterations"] = s.newton_iterations;
     pl["halved increments"] = s.step_cuts;
+    pl["increments given up on a residual cycle"] = s.cycles;
     pl["yielding share of quadrature points"] = s.yielding_share;
     r["elasto-plastic loading"] = pl;
   }

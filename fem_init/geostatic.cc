@@ -134,6 +134,7 @@ void Geostatic::plastic_loading() {
   summary_.load_increments = r.increments;
   summary_.newton_iterations = r.iterations;
   summary_.step_cuts = r.step_cuts;
+  summary_.cycles = r.cycles;
   summary_.yielding_share = r.yielding_share;
 }
 
@@ -150,6 +151,7 @@ FactorOfSafety Geostatic::factor_of_safety() {
     t.increments = r.increments;
     t.iterations = r.iterations;
     t.step_cuts = r.step_cuts;
+    t.cycles = r.cycles;
     t.max_displacement = r.max_displacement;
     t.yielding_share = r.yielding_share;
     t.stiffness_ratio = r.stiffness_ratio;

@@ -39,6 +39,7 @@ struct GeostaticSummary {
   unsigned load_increments = 0;     ///< converged load increments (plastic)
   unsigned newton_iterations = 0;   ///< all increments (plastic)
   unsigned step_cuts = 0;           ///< halved increments (plastic)
+  unsigned cycles = 0;              ///< increments given up on a residual cycle (plastic)
   double yielding_share = 0;        ///< share of quadrature points on the yield surface [-]
   std::size_t n_cells = 0;
   std::size_t n_dofs = 0;

@@ -79,7 +79,8 @@ void declare_parameters(core::ParameterSchema& s) {
   s.add_real("fem.plasticity", "tolerance", 1e-6, 1e-14, 1e-2, "-",
              "Newton stop: norm of the residual / norm of the external load");
   s.add_integer("fem.plasticity", "max_iterations", 60, 1, 1000,
-                "Newton iterations of one increment before it is halved");
+                "Newton iterations of one increment before it is halved (at once when its "
+                "residuals repeat exactly, a cycle that no more iterations leave)");
   s.add_integer("fem.plasticity", "max_step_cuts", 8, 0, 30,
                 "halvings of the load increment; the loading has failed when an increment "
                 "this small does not converge");

@@ -28,6 +28,7 @@ struct StrengthReductionTrial {
   unsigned increments = 0;      ///< converged load increments
   unsigned iterations = 0;      ///< Newton iterations
   unsigned step_cuts = 0;       ///< halvings of load increments
+  unsigned cycles = 0;          ///< increments given up on a residual cycle
   double max_displacement = 0;  ///< max nodal |u_i| of the last converged state [m]
   double yielding_share = 0;    ///< share of quadrature points yielding at the end [-]
   double stiffness_ratio = 1;   ///< current stiffness parameter S_p at the end [-]

@@ -218,11 +218,14 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "volumetric strain of tension and apex returns (a cohesionless soil pulled apart) is "
              "kept as an opening that a later compression closes first, at the stress the "
              "return left, instead of loading the skeleton at once from a looser packing");
-  s.add_selection(section, "pore_pressure", "carried", "carried|dissipating|none",
+  s.add_selection(section, "pore_pressure", "carried", "carried|dissipating|undrained|none",
                   "pore pressure u of the particle file (dataset pore_pressure, the FEM state's, "
                   "compression positive) with initial_stress = file: carried keeps each "
                   "particle's u; dissipating lets it decay as exp(-t / pore_pressure_time), the "
-                  "load passing to the skeleton as it deforms; the momentum then takes the total "
+                  "load passing to the skeleton as it deforms; undrained changes it with the "
+                  "volume, du = -K_f d(eps_v) with K_f = pore_fluid_bulk_modulus, and never "
+                  "below 0 (air enters pores that open further), so that it follows the total "
+                  "stress where the body moves, as trapped pore water does; the momentum then takes the total "
                   "stress sigma' - u I and the strength the effective stress; none drops it. A "
                   "file without pore pressure (or all zero) is a dry soil whatever this says");
   s.add_bool(section, "pore_pressure_trigger", true,
@@ -233,6 +236,12 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "initial pore pressure");
   s.add_real(section, "pore_pressure_time", 0, 0, 1e12, "s",
              "e-folding time tau of pore_pressure = dissipating");
+  s.add_real(section, "pore_fluid_bulk_modulus", 0, 0, 1e12, "Pa",
+             "bulk modulus K_f of the pore fluid in the volume of the mixture, K_w / n for "
+             "saturated pores (5.5e9 Pa for water at n = 0.4), of pore_pressure = undrained; a "
+             "smaller value well above the skeleton's bulk modulus K keeps the response "
+             "undrained (Skempton's B = K_f / (K_f + K)) at a larger time step: the P-wave "
+             "speed is sqrt((K + 4G/3 + K_f) / rho)");
   s.add_real(section, "strength_factor", 1, 0.1, 100, "-",
              "strength reduction factor F applied at t = 0 to every material (a failure "
              "trigger): c' / F and tan(phi') / F for peak and residual strength, the dilation "
@@ -259,6 +268,11 @@ void SoilModule::check_pore_pressure_keys(const core::Parameters& prm) {
       prm.real("sph.soil.pore_pressure_time") <= 0)
     throw core::InputError(prm.source_file(), "sph.soil.pore_pressure_time",
                            "pore_pressure = dissipating needs its e-folding time (> 0 s)");
+  if (prm.text("sph.soil.pore_pressure") == "undrained" &&
+      prm.real("sph.soil.pore_fluid_bulk_modulus") <= 0)
+    throw core::InputError(prm.source_file(), "sph.soil.pore_fluid_bulk_modulus",
+                           "pore_pressure = undrained needs the pore fluid's bulk modulus "
+                           "(> 0 Pa)");
 }
 
 std::vector<std::pair<std::string, double>> SoilModule::material_densities(
@@ -317,11 +331,22 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
         }
       }
       if (pore_largest_ > 0)
-        pore_ = mode == "dissipating" ? PorePressure::dissipating : PorePressure::carried;
+        pore_ = mode == "dissipating" ? PorePressure::dissipating
+                : mode == "undrained" ? PorePressure::undrained
+                                      : PorePressure::carried;
     }
   }
   pore_time_ = prm.real("sph.soil.pore_pressure_time");
   check_pore_pressure_keys(prm);
+  if (pore_ == PorePressure::undrained) {
+    // The pore fluid stiffens the mixture's volume: it adds K_f to the P-wave modulus.
+    k_f_ = prm.real("sph.soil.pore_fluid_bulk_modulus");
+    c_p_ = 0;
+    for (SoilMaterial& m : materials_) {
+      m.c_p = std::sqrt(m.c_p * m.c_p + k_f_ / m.rho0);
+      c_p_ = std::max(c_p_, m.c_p);
+    }
+  }
   alpha_pi_ = prm.real("sph.soil.alpha_pi");
   beta_pi_ = prm.real("sph.soil.beta_pi");
   artificial_stress_ = prm.boolean("sph.soil.artificial_stress");
@@ -386,9 +411,11 @@ void SoilModule::initialize(ParticleSet& ps) {
     std::ostringstream m;
     m << "sph.soil: the pore pressure of " << initial_stress_file_ << " (up to " << pore_largest_
       << " Pa) is "
-      << (pore_ == PorePressure::carried
-              ? "carried with the particles"
-              : "dissipating as exp(-t / " + std::to_string(pore_time_) + " s)")
+      << (pore_ == PorePressure::carried     ? std::string("carried with the particles")
+          : pore_ == PorePressure::undrained ? "undrained, changing with the volume at K_f = " +
+                                                   (std::ostringstream() << k_f_).str() + " Pa"
+                                             : "dissipating as exp(-t / " +
+                                                   std::to_string(pore_time_) + " s)")
       << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - u I, the "
          "strength the effective stress";
     core::Log::info(m.str());
@@ -628,6 +655,8 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   double* gap = separation_ ? ps.data(Field::separation_strain) : nullptr;
   double* u = pore_ != PorePressure::none ? ps.data(Field::pore_pressure) : nullptr;
   const double decay = pore_ == PorePressure::dissipating ? std::exp(-dt / pore_time_) : 1.0;
+  const bool undrained = pore_ == PorePressure::undrained;
+  const double k_f = k_f_;
   const std::int32_t* kind = ps.kind();
   const std::int32_t* material = ps.material();
   const SoilMaterial* table = materials_.data();
@@ -651,11 +680,13 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
       }
     }
     const materials::Tensor2 d_spin = 0.5 * dt * (L - L.transpose());
+    const double d_volume = dt * L.trace();  // the pores', whatever the skeleton's gap takes
     materials::PlasticState state;
     const double* si = s + 6 * i;
     state.stress << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
     // With pore pressure the particle holds the total stress; the law takes the effective one.
-    const double u_old = u ? u[i] : 0.0, u_new = u_old * decay;
+    const double u_old = u ? u[i] : 0.0;
+    const double u_new = undrained ? std::max(0.0, u_old - k_f * d_volume) : u_old * decay;
     if (u)
       for (int a = 0; a < 3; ++a) state.stress(a, a) += u_old;
     state.eps_p = eps_p[i];
@@ -762,6 +793,7 @@ nlohmann::json SoilModule::report() const {
               {"separation", separation_},
               {"pore_pressure", pore_ == PorePressure::carried       ? "carried"
                                 : pore_ == PorePressure::dissipating ? "dissipating"
+                                : pore_ == PorePressure::undrained   ? "undrained"
                                                                      : "none (dry)"},
               {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
                                  : wall_ == Wall::no_slip ? (rough_ ? "rough" : "no_slip")
@@ -773,6 +805,7 @@ nlohmann::json SoilModule::report() const {
                residual_particles_}});
   if (pore_ != PorePressure::none) out["largest initial pore pressure [Pa]"] = pore_largest_;
   if (pore_ == PorePressure::dissipating) out["pore_pressure_time tau [s]"] = pore_time_;
+  if (pore_ == PorePressure::undrained) out["pore_fluid_bulk_modulus K_f [Pa]"] = k_f_;
   if (initial_yield_excess_ > -1e300)
     out["initial stress: largest yield function f / (|tr sigma| + sqrt(J2) + c)"] =
         initial_yield_excess_;

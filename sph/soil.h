@@ -143,9 +143,10 @@ class SoilModule : public Module {
   bool separation_ = false;
   /// Pore pressure of the particle file, carried with the particles: Field::stress is then the
   /// total stress and the law acts on sigma + u I (sph.soil.pore_pressure).
-  enum class PorePressure { none, carried, dissipating };
+  enum class PorePressure { none, carried, dissipating, undrained };
   PorePressure pore_ = PorePressure::none;
   double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
+  double k_f_ = 0;               ///< pore fluid bulk modulus K_f of undrained [Pa]
   double pore_largest_ = 0;      ///< largest |u| of the file [Pa]
   bool trigger_ = false;         ///< the runout starts with pore_pressure_trigger
   /// sph.soil.residual_zone: where the particles start fully softened (a failure trigger).

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "fem_init/residual_history.h"
 #include "fem_init/strength_reduction.h"
 #include "fem_test_support.h"
 #include "test_support.h"
@@ -142,4 +143,24 @@ TEST(StrengthReduction, ReportsAnUnbracketedSearch) {
   EXPECT_FALSE(failing.bracketed);
   EXPECT_DOUBLE_EQ(failing.stable_factor, 0.0);
   EXPECT_NEAR(failing.failed_factor, 0.05, 1e-12);
+}
+
+// Newton iterations of a psi = 0 Mohr-Coulomb loading can enter an exact cycle (the ash pond's
+// loading: 5.55135e-5, 2.75109e-4, 5.55135e-5, ... of the load). The increment is then given
+// up at the first repetition instead of after fem.plasticity.max_iterations; a residual that
+// still changes, however slowly, is not a cycle.
+TEST(FemPlasticity, AResidualCycleIsRecognisedAtItsFirstRepetition) {
+  using fem_init::ResidualHistory;
+  for (std::size_t period = 1; period <= ResidualHistory::longest_cycle; ++period) {
+    ResidualHistory h;
+    const double cycle[4] = {5.55135e-5, 2.75109e-4, 1.2e-4, 3.3e-5};
+    for (std::size_t i = 0; i < period; ++i) EXPECT_FALSE(h.repeats(cycle[i])) << period;
+    EXPECT_TRUE(h.repeats(cycle[0] * (1 + 0.5 * ResidualHistory::tolerance))) << period;
+  }
+  ResidualHistory h;  // a period of 5 is beyond what it recognises
+  for (double r : {1.0, 2.0, 3.0, 4.0, 5.0}) EXPECT_FALSE(h.repeats(r));
+  EXPECT_FALSE(h.repeats(1.0));
+  ResidualHistory slow;  // converging by 1e-8 per iteration: not a cycle
+  double r = 1e-4;
+  for (int i = 0; i < 20; ++i, r *= 1 - 1e-8) EXPECT_FALSE(slow.repeats(r)) << i;
 }

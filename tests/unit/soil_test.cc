@@ -9,9 +9,11 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <random>
 
+#include "core/hdf5_file.h"
 #include "core/parameters.h"
 #include "sph/cell_grid.h"
 #include "sph/geometry.h"
@@ -435,6 +437,67 @@ TEST(Soil, ElasticUpdateFollowsHookeAndRotatesObjectively) {
     EXPECT_NEAR(si[0] * si[1] - si[3] * si[3], 3e10 - 16e8, 1e-6 * 3e10);
     EXPECT_NEAR(si[2], -2e5, 1e-6 * 2e5);
   }
+}
+
+TEST(Soil, UndrainedPorePressureFollowsTheVolumeAtThePoreFluidsBulkModulus) {
+  // A saturated block (sigma' = -1e5 Pa, u = 5e4 Pa) compressed in x at the rate e (plane
+  // strain, elastic skeleton): d eps_v = -e dt, so du = K_f e dt and the total stress
+  // sigma' - u I changes by -(M + K_f) e dt in x and -(lambda + K_f) e dt in y and z, with
+  // M = K + 4G/3, lambda = K - 2G/3; the P-wave speed takes K_f: sqrt((M + K_f) / rho).
+  // An extension that would take u below 0 leaves it at 0: the pores take in air.
+  const Environment env = environment(2);
+  const int n = 8;
+  const double E = 1e7, nu = 0.25, K_f = 2e8, rho = 2000, s0 = -1e5, u0 = 5e4;
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "soil_test_undrained.h5").string();
+  {
+    std::vector<double> stress, u;
+    for (int i = 0; i < n * n; ++i) {
+      const double si[6] = {s0, s0, s0, 0, 0, 0};
+      stress.insert(stress.end(), si, si + 6);
+      u.push_back(u0);
+    }
+    core::Hdf5Writer w(file);
+    w.write("stress", stress);
+    w.write("pore_pressure", u);
+    w.close();
+  }
+  SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.kernel_correction", "true"},
+                                                 {"sph.soil.youngs_modulus", "1e7"},
+                                                 {"sph.soil.poisson_ratio", "0.25"},
+                                                 {"sph.soil.density", "2000"},
+                                                 {"sph.soil.initial_stress", "file"},
+                                                 {"sph.soil.initial_stress_file", file},
+                                                 {"sph.soil.pore_pressure", "undrained"},
+                                                 {"sph.soil.pore_fluid_bulk_modulus", "2e8"}})),
+                  env);
+  const double K = E / (3 * (1 - 2 * nu)), G = E / (2 * (1 + nu));
+  const double M = K + 4 * G / 3, lambda = K - 2 * G / 3;
+  EXPECT_NEAR(soil.wave_speed(), std::sqrt((M + K_f) / rho), 1e-12 * std::sqrt(K_f / rho));
+  Block b = make_block(env, soil, n);
+  soil.initialize(b.ps);
+  const double e = 0.5, dt = 1e-4;
+  double* v = b.ps.data(Field::velocity);
+  const double* x = b.ps.data(Field::position);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) v[2 * i] = -e * x[2 * i], v[2 * i + 1] = 0;
+  soil.configuration_rates(b.ps, b.neighbours);
+  soil.update_configuration(b.ps, dt);
+  const double* s = b.ps.data(Field::stress);
+  const double* u = b.ps.data(Field::pore_pressure);
+  const double scale = K_f * e * dt;
+  for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    EXPECT_NEAR(u[i], u0 + K_f * e * dt, 1e-8 * scale);
+    EXPECT_NEAR(s[6 * i + 0], s0 - u0 - (M + K_f) * e * dt, 1e-8 * scale);
+    EXPECT_NEAR(s[6 * i + 1], s0 - u0 - (lambda + K_f) * e * dt, 1e-8 * scale);
+    EXPECT_NEAR(s[6 * i + 2], s0 - u0 - (lambda + K_f) * e * dt, 1e-8 * scale);
+  }
+  // Extension by twice the strain that takes u back to 0 from where it is now.
+  const double u1 = u[0], t_open = 2 * u1 / (K_f * e);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) v[2 * i] = e * x[2 * i];
+  soil.configuration_rates(b.ps, b.neighbours);
+  soil.update_configuration(b.ps, t_open);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) EXPECT_EQ(u[i], 0.0);
+  std::filesystem::remove(file);
 }
 
 TEST(Soil, TimeStepIsTheCflOnThePWaveSpeed) {
