@@ -223,6 +223,38 @@ std::vector<double> hydrostatic_pore_pressure(const Triangulation<2>& tria,
 }
 }  // namespace
 
+namespace {
+/// Largest geostatic displacement as a share of the mesh's height, with a warning above
+/// small_strain_limit: the stiffness is then too small for the weight, the small-strain state
+/// belongs to a configuration the ground does not keep, and the SPH stage will move from it.
+constexpr double small_strain_limit = 0.05;
+
+double warn_beyond_small_strain(const Triangulation<2>& tria, const Geostatic& geostatic) {
+  double lowest = 1e300, highest = -1e300;
+  for (const auto& cell : tria.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    for (unsigned v = 0; v < cell->n_vertices(); ++v) {
+      lowest = std::min(lowest, cell->vertex(v)[1]);
+      highest = std::max(highest, cell->vertex(v)[1]);
+    }
+  }
+  const MPI_Comm comm = tria.get_communicator();
+  const double height = Utilities::MPI::max(highest, comm) - Utilities::MPI::min(lowest, comm);
+  const double u_max = geostatic.summary().max_displacement;
+  const double share = height > 0 ? u_max / height : 0.0;
+  if (share > small_strain_limit) {
+    std::ostringstream m;
+    m << "fem: the geostatic displacement reaches " << u_max << " m, " << 100 * share
+      << " % of the mesh's height of " << height << " m, beyond small strain (more than "
+      << 100 * small_strain_limit << " %): Young's modulus in fem.materials is small for the "
+      << "weight it carries. The stress is that of the undeformed ground, which will not stay "
+         "at rest in the SPH stage";
+    core::Log::warning(m.str());
+  }
+  return share;
+}
+}  // namespace
+
 nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
@@ -239,6 +271,7 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   }
   m.geostatic->run();
   const double solve_seconds = seconds_since(t0) - seepage_seconds;
+  const double displacement_share = warn_beyond_small_strain(*m.tria, *m.geostatic);
   // The trigger: a second steady seepage whose pore pressure the runout starts with; the
   // geostatic state above stays the one of the first.
   std::vector<double> trigger_pressure;
@@ -400,6 +433,7 @@ nlohmann::ordered_json FemStage::run(const std::string& output_dir) {
   r["area [m^2]"] = s.area;
   r["displacement L2 norm [m^2]"] = s.displacement_l2;
   r["max nodal displacement [m]"] = s.max_displacement;
+  r["max nodal displacement / mesh height"] = displacement_share;
   r["integral stress_eff_xx [Pa m^2]"] = s.stress_integral[0];
   r["integral stress_eff_yy [Pa m^2]"] = s.stress_integral[1];
   r["integral stress_eff_zz [Pa m^2]"] = s.stress_integral[2];
