@@ -14,6 +14,7 @@
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
 #include "pipelines/verify/coupled_slope.h"
+#include "sph/sph_stage.h"
 
 using namespace geohazard::pipelines;
 
@@ -115,4 +116,32 @@ TEST(CoupledSlope, AStiffAndASoftSlopeMapAndRunAndTheSoftOneIsReported) {
   required.push_back("coupling.require_at_rest=true");
   const SceneRun stopped = run_scene_case(options, "coupled-slope.prm", required, "soft-required");
   EXPECT_EQ(stopped.status, 3);
+}
+
+TEST(CoupledCut, ANearVerticalFaceStandsWithItsStrengthAndCollapsesBelowIt) {
+  // The 6 m cut at 84 deg (near-vertical-cut.prm, meshed from its survey profile; FoS 1.379).
+  // With its strength it stands: the at-rest check moves it by about 1 cm (bound: 1 % of H) and
+  // the runout of 2 s with strength factor 1 leaves the toe by less than a spacing. With the
+  // strength divided by 1.3 x 1.379 the face collapses, runs out past the toe by a distance of
+  // the order of H (3.3 m), and comes to rest; nothing leaves the domain.
+  const VerifyOptions options = geohazard::testing_support::verify_options("coupled-cut");
+  const double H = 6, dp = 0.25;
+  const SceneRun standing = run_scene_case(
+      options, "near-vertical-cut.prm", {"sph.soil.strength_factor=1", "sph.end_time=2"}, "standing");
+  ASSERT_EQ(standing.status, 0);
+  const auto stand_record = run_record(standing);
+  EXPECT_LT(stand_record["stages"]["coupling"]["at rest"]["largest displacement [m]"].get<double>(),
+            0.01 * H);
+  const auto& stand_rows = standing.scene->sph_stage()->summary().rows();
+  ASSERT_FALSE(stand_rows.empty());
+  EXPECT_LT(stand_rows.back()[10], dp);
+  const SceneRun failing = run_scene_case(options, "near-vertical-cut.prm", {}, "failing");
+  ASSERT_EQ(failing.status, 0);
+  const auto fail_record = run_record(failing);
+  EXPECT_EQ(fail_record["stages"]["sph"]["status"].get<std::string>(), "at rest");
+  EXPECT_EQ(fail_record["stages"]["sph"]["report"]["particles removed"].get<long>(), 0);
+  const auto& rows = failing.scene->sph_stage()->summary().rows();
+  ASSERT_FALSE(rows.empty());
+  EXPECT_GT(rows.back()[10], 0.1 * H);
+  EXPECT_LT(rows.back()[10], 2.0 * H);
 }
