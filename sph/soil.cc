@@ -223,9 +223,10 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
                   "compression positive) with initial_stress = file: carried keeps each "
                   "particle's u; dissipating lets it decay as exp(-t / pore_pressure_time), the "
                   "load passing to the skeleton as it deforms; undrained changes it with the "
-                  "volume, du = -K_f d(eps_v) with K_f = pore_fluid_bulk_modulus, and never "
-                  "below 0 (air enters pores that open further), so that it follows the total "
-                  "stress where the body moves, as trapped pore water does; the momentum then takes the total "
+                  "volume, du = -K_f d(eps_v) with K_f = pore_fluid_bulk_modulus, where u > 0 "
+                  "and never below 0 (air enters pores that open further; u <= 0, a suction, "
+                  "stays), so that it follows the total stress where the body moves, as "
+                  "trapped pore water does; the momentum then takes the total "
                   "stress sigma' - u I and the strength the effective stress; none drops it. A "
                   "file without pore pressure (or all zero) is a dry soil whatever this says");
   s.add_bool(section, "pore_pressure_trigger", true,
@@ -686,7 +687,12 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     state.stress << si[0], si[3], si[5], si[3], si[1], si[4], si[5], si[4], si[2];
     // With pore pressure the particle holds the total stress; the law takes the effective one.
     const double u_old = u ? u[i] : 0.0;
-    const double u_new = undrained ? std::max(0.0, u_old - k_f * d_volume) : u_old * decay;
+    // Undrained: a saturated particle's u follows its volume down to 0, where its pores take in
+    // air; an unsaturated one (u <= 0, the suction of the mapped state) keeps it, its pores'
+    // air taking the volume change.
+    const double u_new = !undrained       ? u_old * decay
+                         : u_old > 0.0    ? std::max(0.0, u_old - k_f * d_volume)
+                                          : u_old;
     if (u)
       for (int a = 0; a < 3; ++a) state.stress(a, a) += u_old;
     state.eps_p = eps_p[i];

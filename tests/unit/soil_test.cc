@@ -444,7 +444,8 @@ TEST(Soil, UndrainedPorePressureFollowsTheVolumeAtThePoreFluidsBulkModulus) {
   // strain, elastic skeleton): d eps_v = -e dt, so du = K_f e dt and the total stress
   // sigma' - u I changes by -(M + K_f) e dt in x and -(lambda + K_f) e dt in y and z, with
   // M = K + 4G/3, lambda = K - 2G/3; the P-wave speed takes K_f: sqrt((M + K_f) / rho).
-  // An extension that would take u below 0 leaves it at 0: the pores take in air.
+  // An extension that would take u below 0 leaves it at 0: the pores take in air. A particle
+  // with a suction (u < 0: unsaturated, its pores hold air) keeps it whatever its volume does.
   const Environment env = environment(2);
   const int n = 8;
   const double E = 1e7, nu = 0.25, K_f = 2e8, rho = 2000, s0 = -1e5, u0 = 5e4;
@@ -455,7 +456,7 @@ TEST(Soil, UndrainedPorePressureFollowsTheVolumeAtThePoreFluidsBulkModulus) {
     for (int i = 0; i < n * n; ++i) {
       const double si[6] = {s0, s0, s0, 0, 0, 0};
       stress.insert(stress.end(), si, si + 6);
-      u.push_back(u0);
+      u.push_back(i == 0 ? -u0 : u0);  // particle 0: unsaturated
     }
     core::Hdf5Writer w(file);
     w.write("stress", stress);
@@ -485,18 +486,24 @@ TEST(Soil, UndrainedPorePressureFollowsTheVolumeAtThePoreFluidsBulkModulus) {
   const double* s = b.ps.data(Field::stress);
   const double* u = b.ps.data(Field::pore_pressure);
   const double scale = K_f * e * dt;
+  const std::int32_t* id = b.ps.id();
   for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    if (id[i] == 0) {
+      EXPECT_EQ(u[i], -u0);
+      EXPECT_NEAR(s[6 * i + 0], s0 + u0 - M * e * dt, 1e-8 * scale);
+      continue;
+    }
     EXPECT_NEAR(u[i], u0 + K_f * e * dt, 1e-8 * scale);
     EXPECT_NEAR(s[6 * i + 0], s0 - u0 - (M + K_f) * e * dt, 1e-8 * scale);
     EXPECT_NEAR(s[6 * i + 1], s0 - u0 - (lambda + K_f) * e * dt, 1e-8 * scale);
     EXPECT_NEAR(s[6 * i + 2], s0 - u0 - (lambda + K_f) * e * dt, 1e-8 * scale);
   }
   // Extension by twice the strain that takes u back to 0 from where it is now.
-  const double u1 = u[0], t_open = 2 * u1 / (K_f * e);
+  const double u1 = u0 + K_f * e * dt, t_open = 2 * u1 / (K_f * e);
   for (std::size_t i = 0; i < b.ps.size(); ++i) v[2 * i] = e * x[2 * i];
   soil.configuration_rates(b.ps, b.neighbours);
   soil.update_configuration(b.ps, t_open);
-  for (std::size_t i = 0; i < b.ps.size(); ++i) EXPECT_EQ(u[i], 0.0);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) EXPECT_EQ(u[i], id[i] == 0 ? -u0 : 0.0);
   std::filesystem::remove(file);
 }
 
