@@ -310,9 +310,11 @@ TEST(CoupledColumn, ASeepageTriggerRaisesThePorePressureAndKeepsTheTotalStress) 
   const auto& po = off.scene->sph_stage()->particles();
   const double* uo = po.data(geohazard::sph::Field::pore_pressure);
   const double* xo = po.data(geohazard::sph::Field::initial_position);
-  for (std::size_t i = 0; i < po.n_active(); ++i)
-    if (po.kind()[i] == geohazard::sph::Kind::fluid && xo[2 * i + 1] < 6)
+  for (std::size_t i = 0; i < po.n_active(); ++i) {
+    if (po.kind()[i] == geohazard::sph::Kind::fluid && xo[2 * i + 1] < 6) {
       EXPECT_NEAR(uo[i], rho_w * g * (6 - xo[2 * i + 1]), 1e-6 * rho_w * g * 6);
+    }
+  }
 }
 
 TEST(CoupledColumn, ASeepageTriggerWithoutItsSeepageOrOnAnUnknownCurveIsAnInputError) {
