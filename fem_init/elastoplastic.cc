@@ -182,7 +182,7 @@ double ElastoPlasticLoading::assemble(double load, bool with_matrix) {
   return residual_.l2_norm();
 }
 
-bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsigned& iterations) {
+bool ElastoPlasticLoading::solve_increment(double load, double predictor, LoadingResult& result) {
   // Start from the last converged increment scaled to this one (zero for the first): the
   // points that yielded then yield again, so the first tangent is already elasto-plastic.
   double r_zero = 0;
@@ -226,7 +226,7 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
       du_owned_.add(step, delta_);
       du_ = du_owned_;
       const double r_new = assemble(load, false);
-      ++iterations;
+      ++result.iterations;
       if (r_new < r || ls == 3) {
         r = r_new;
         break;
@@ -240,7 +240,7 @@ bool ElastoPlasticLoading::solve_increment(double load, double predictor, unsign
       core::Log::detail(m.str());
     }
     if (r > target && history.repeats(r)) {
-      ++cycles_;
+      ++result.cycles;
       return false;
     }
     if (std::isfinite(r) && r > target) assemble(load, true);
@@ -262,7 +262,6 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stif
   load_norm_ = assemble(1.0, false);  // stress free: the residual is the external load
 
   LoadingResult result;
-  cycles_ = 0;
   const PlasticitySettings& ps = settings_.plasticity;
   const double initial = 1.0 / ps.load_steps;
   const double smallest = initial / std::pow(2.0, ps.max_step_cuts);
@@ -272,7 +271,7 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stif
   while (load_norm_ > 0 && lambda < 1.0 - 1e-12) {
     const double next = std::min(1.0, lambda + d_lambda);
     const double predictor = last_d_lambda > 0 ? (next - lambda) / last_d_lambda : 0.0;
-    if (solve_increment(next, predictor, result.iterations)) {
+    if (solve_increment(next, predictor, result)) {
       states_ = trial_;
       yielded_ = yielding_;
       u_owned_ += du_owned_;
@@ -304,7 +303,6 @@ LoadingResult ElastoPlasticLoading::load(double strength_factor, double min_stif
     d_lambda *= 0.5;
     ++result.step_cuts;
   }
-  result.cycles = cycles_;
   result.converged = lambda >= 1.0 - 1e-12;
   result.load_fraction = load_norm_ > 0 ? lambda : 1.0;
   u_ = u_owned_;

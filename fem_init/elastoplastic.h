@@ -89,8 +89,9 @@ class ElastoPlasticLoading {
   /// Constitutive update of every locally owned point from strain_ (OpenMP).
   void update_points(bool with_matrix);
   /// Newton iterations of one increment to load, starting from predictor times the last
-  /// converged increment; true when converged.
-  bool solve_increment(double load, double predictor, unsigned& iterations);
+  /// converged increment; true when converged. Counts its iterations, and an increment given up
+  /// on a residual cycle, in result.
+  bool solve_increment(double load, double predictor, LoadingResult& result);
 
   const dealii::DoFHandler<2>& dof_;
   const dealii::AffineConstraints<double>& constraints_;
@@ -112,7 +113,6 @@ class ElastoPlasticLoading {
   std::vector<unsigned char> yielding_;  ///< per quadrature point, of the trial states
   std::vector<unsigned char> yielded_;   ///< per quadrature point, of the converged states
   double load_norm_ = 0;                 ///< |external load| at lambda = 1
-  unsigned cycles_ = 0;                  ///< increments given up on a cycle, this loading
 };
 
 }  // namespace geohazard::fem_init

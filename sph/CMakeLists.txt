@@ -11,6 +11,7 @@ add_library(geohazard_sph
   polyline.cc
   probes.cc
   soil.cc
+  soil_initial_state.cc
   soil_pairs.cc
   sph_stage.cc
   runout.cc
