@@ -33,6 +33,7 @@ add_library(geohazard_pipelines
   verify/dam_break.cc
   verify/hydrostatic.cc
   verify/hydrostatic_ground.cc
+  verify/terzaghi.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc
   verify/k0_column.cc

@@ -18,6 +18,8 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
                                         against a, with Lube et al. 2005) and
                                         column-collapse-error.png (error against wall time per a)
   column-collapse-rough-separation.csv  the same for the rough base with separation
+  terzaghi.csv                       -> terzaghi.png (U(T_v) from the pore pressure and the
+                                        settlement, and the isochrones, against the series)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -564,6 +566,48 @@ def plot_column_collapse(directory, stem="column-collapse", variant=""):
     save(fig, directory, stem + "-error.png")
 
 
+def terzaghi_series(zeta, tv):
+    m = np.arange(0, 200)
+    M = np.pi * (2 * m + 1) / 2
+    return np.sum(2 / M[:, None] * np.sin(np.outer(M, zeta)) * np.exp(-(M * M)[:, None] * tv), axis=0)
+
+
+def plot_terzaghi(directory):
+    t = read(directory, "terzaghi.csv")
+    if t is None:
+        return
+    level, dp, tv = t.col(t.find("level")), t.col(t.find("dp")), t.col(t.find("T_v"))
+    up, us = t.col(t.find("U from u_e")), t.col(t.find("U from settlement"))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    grid = np.linspace(1e-3, 1.2, 200)
+    m = np.arange(0, 200)
+    M = np.pi * (2 * m + 1) / 2
+    exact = 1 - np.sum(2 / (M * M)[:, None] * np.exp(-np.outer(M * M, grid)), axis=0)
+    a1.plot(grid, exact, "k-", lw=1, label="Terzaghi")
+    zeta = np.linspace(0, 1, 101)
+    for k in sorted(set(level)):
+        rows = level == k
+        lab = dp_label(dp[rows][0])
+        a1.plot(tv[rows], up[rows], "o", mfc="none", label="u_e, " + lab)
+        a1.plot(tv[rows], us[rows], "s", mfc="none", label="settlement, " + lab)
+    a1.set_xlabel("T_v")
+    a1.set_ylabel("U")
+    a1.set_title("degree of consolidation")
+    a1.legend(fontsize=7)
+    finest = level == max(level)
+    for r in np.nonzero(finest)[0]:
+        line, = a2.plot(terzaghi_series(zeta, tv[r]), zeta, "-", lw=1,
+                        label="T_v = %g" % tv[r])
+        vals = [t.col(t.find("u_e/u0 z/H=%s" % z))[r] for z in ("0.25", "0.5", "0.75", "1")]
+        a2.plot(vals, [0.25, 0.5, 0.75, 1.0], "o", color=line.get_color(), mfc="none")
+    a2.invert_yaxis()
+    a2.set_xlabel("u_e / u0")
+    a2.set_ylabel("z / H (depth below the drained top)")
+    a2.set_title("isochrones, " + dp_label(dp[finest][0]) + " (points) and the series")
+    a2.legend(fontsize=7)
+    save(fig, directory, "terzaghi.png")
+
+
 def plot_generic(directory, path):
     try:
         t = Table(path)
@@ -610,6 +654,7 @@ def main(argv):
     plot_k0_profile(directory)
     plot_column_collapse(directory)
     plot_column_collapse(directory, "column-collapse-rough-separation", ", rough base, separation")
+    plot_terzaghi(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

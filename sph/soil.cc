@@ -22,7 +22,7 @@ const std::vector<std::string> material_keys = {
     "density",        "youngs_modulus",          "poisson_ratio",    "model",
     "cohesion",       "friction_angle",          "dilation_angle",   "softening",
     "residual_cohesion", "residual_friction_angle", "softening_strain", "tension_cutoff",
-    "dp_match",       "k0",                      "wall_friction_angle"};
+    "dp_match",       "k0",                      "wall_friction_angle", "hydraulic_conductivity"};
 
 materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
   materials::Strength s;
@@ -91,7 +91,8 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                          st, read_match(prm, sec)),
                  prm.real(sec + ".k0"),
                  std::tan(prm.real(sec + ".wall_friction_angle") * degree),
-                 0};
+                 0,
+                 prm.real(sec + ".hydraulic_conductivity")};
   if (m.law.model() != SoilLaw::Model::elastic) {
     if (st.psi > st.phi0 + 1e-12)
       throw core::InputError(file, sec + ".dilation_angle",
@@ -218,7 +219,8 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "volumetric strain of tension and apex returns (a cohesionless soil pulled apart) is "
              "kept as an opening that a later compression closes first, at the stress the "
              "return left, instead of loading the skeleton at once from a looser packing");
-  s.add_selection(section, "pore_pressure", "carried", "carried|dissipating|undrained|none",
+  s.add_selection(section, "pore_pressure", "carried",
+                  "carried|dissipating|undrained|consolidating|none",
                   "pore pressure u of the particle file (dataset pore_pressure, the FEM state's, "
                   "compression positive) with initial_stress = file: carried keeps each "
                   "particle's u; dissipating lets it decay as exp(-t / pore_pressure_time), the "
@@ -226,7 +228,12 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
                   "volume, du = -K_f d(eps_v) with K_f = pore_fluid_bulk_modulus, where u > 0 "
                   "and never below 0 (air enters pores that open further; u <= 0, a suction, "
                   "stays), so that it follows the total stress where the body moves, as "
-                  "trapped pore water does; the momentum then takes the total "
+                  "trapped pore water does; consolidating adds the Darcy flow of the pore "
+                  "water (Biot's mixture with incompressible grains: du/dt = K_f (-tr D + "
+                  "div(k / gamma_w grad(u - rho_w g . x))), k = hydraulic_conductivity of each "
+                  "material, gamma_w = rho_w |g|), the walls impermeable and the free surface "
+                  "drained at u = 0 (drained_surface), in explicit sub-steps of the step as its "
+                  "stability needs; the momentum then takes the total "
                   "stress sigma' - u I and the strength the effective stress; none drops it. A "
                   "file without pore pressure (or all zero) is a dry soil whatever this says");
   s.add_bool(section, "pore_pressure_trigger", true,
@@ -243,6 +250,21 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "smaller value well above the skeleton's bulk modulus K keeps the response "
              "undrained (Skempton's B = K_f / (K_f + K)) at a larger time step: the P-wave "
              "speed is sqrt((K + 4G/3 + K_f) / rho)");
+  s.add_real(section, "hydraulic_conductivity", 1e-5, 1e-15, 1, "m/s",
+             "hydraulic conductivity k of the saturated soil, Darcy's q = -k grad(h) with the "
+             "piezometric head h = u / gamma_w + z (pore_pressure = consolidating); between two "
+             "materials the harmonic mean");
+  s.add_real(section, "pore_fluid_density", 1000, 1, 1e5, "kg/m3",
+             "density rho_w of the pore water (the hydrostatic gradient rho_w g of "
+             "pore_pressure = consolidating)");
+  s.add_bool(section, "drained_surface", true,
+             "pore_pressure = consolidating: the free surface of the body drains at u = 0 (the "
+             "pore pressure beyond it continued linearly through 0 at the surface, whose depth "
+             "below each particle comes from the particle's Shepard sum); false: it is "
+             "impermeable, as the walls always are");
+  s.add_real(section, "surface_pressure", 0, 0, 1e9, "Pa",
+             "a uniform load q on the free surface of the soil body (a surcharge: the total "
+             "normal stress there is -q), applied from t = 0; the walls carry it");
   s.add_real(section, "strength_factor", 1, 0.1, 100, "-",
              "strength reduction factor F applied at t = 0 to every material (a failure "
              "trigger): c' / F and tan(phi') / F for peak and residual strength, the dilation "
@@ -269,11 +291,12 @@ void SoilModule::check_pore_pressure_keys(const core::Parameters& prm) {
       prm.real("sph.soil.pore_pressure_time") <= 0)
     throw core::InputError(prm.source_file(), "sph.soil.pore_pressure_time",
                            "pore_pressure = dissipating needs its e-folding time (> 0 s)");
-  if (prm.text("sph.soil.pore_pressure") == "undrained" &&
+  const std::string mode = prm.text("sph.soil.pore_pressure");
+  if ((mode == "undrained" || mode == "consolidating") &&
       prm.real("sph.soil.pore_fluid_bulk_modulus") <= 0)
     throw core::InputError(prm.source_file(), "sph.soil.pore_fluid_bulk_modulus",
-                           "pore_pressure = undrained needs the pore fluid's bulk modulus "
-                           "(> 0 Pa)");
+                           "pore_pressure = " + mode +
+                               " needs the pore fluid's bulk modulus (> 0 Pa)");
 }
 
 std::vector<std::pair<std::string, double>> SoilModule::material_densities(
@@ -333,13 +356,18 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
       }
       if (pore_largest_ > 0)
         pore_ = mode == "dissipating" ? PorePressure::dissipating
-                : mode == "undrained" ? PorePressure::undrained
-                                      : PorePressure::carried;
+                : mode == "undrained"     ? PorePressure::undrained
+                : mode == "consolidating" ? PorePressure::consolidating
+                                          : PorePressure::carried;
     }
   }
   pore_time_ = prm.real("sph.soil.pore_pressure_time");
   check_pore_pressure_keys(prm);
-  if (pore_ == PorePressure::undrained) {
+  rho_w_ = prm.real("sph.soil.pore_fluid_density");
+  drained_surface_ = prm.boolean("sph.soil.drained_surface");
+  surface_pressure_ = prm.real("sph.soil.surface_pressure");
+  if (pore_ == PorePressure::consolidating) calibrate_drained_surface();
+  if (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating) {
     // The pore fluid stiffens the mixture's volume: it adds K_f to the P-wave modulus.
     k_f_ = prm.real("sph.soil.pore_fluid_bulk_modulus");
     c_p_ = 0;
@@ -368,6 +396,11 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
                                std::to_string(pore_largest_) +
                                " Pa) they would hold too much: use no_slip or free_slip, or "
                                "sph.soil.pore_pressure = none");
+  if (surface_pressure_ > 0 && (wall_ == Wall::friction || rough_))
+    throw core::InputError(file, "sph.soil.surface_pressure",
+                           "the friction and rough walls take their normal reaction from the "
+                           "stress sum alone, without the surface load; use no_slip or free_slip "
+                           "with a surface pressure");
   xi_l_ = prm.real("sph.soil.local_damping");
   c_d_ = prm.real("sph.soil.viscous_damping");
 }
@@ -386,6 +419,8 @@ std::vector<Field> SoilModule::fields() const {
   if (wall_ != Wall::no_slip) {
     f.push_back(Field::wall_image);
     f.push_back(Field::wall_velocity);
+  } else if (pore_ == PorePressure::consolidating) {
+    f.push_back(Field::wall_image);  // the walls lend phi at their images (soil_pore_flow.cc)
   }
   return f;
 }
@@ -415,6 +450,11 @@ void SoilModule::initialize(ParticleSet& ps) {
       << (pore_ == PorePressure::carried     ? std::string("carried with the particles")
           : pore_ == PorePressure::undrained ? "undrained, changing with the volume at K_f = " +
                                                    (std::ostringstream() << k_f_).str() + " Pa"
+          : pore_ == PorePressure::consolidating
+              ? "consolidating: changing with the volume at K_f = " +
+                    (std::ostringstream() << k_f_).str() +
+                    " Pa and with the Darcy flow of the pore water (walls impermeable, the free "
+                    "surface " + (drained_surface_ ? "drained" : "impermeable") + ")"
                                              : "dissipating as exp(-t / " +
                                                    std::to_string(pore_time_) + " s)")
       << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - u I, the "
@@ -439,7 +479,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   double* gap = separation_ ? ps.data(Field::separation_strain) : nullptr;
   double* u = pore_ != PorePressure::none ? ps.data(Field::pore_pressure) : nullptr;
   const double decay = pore_ == PorePressure::dissipating ? std::exp(-dt / pore_time_) : 1.0;
-  const bool undrained = pore_ == PorePressure::undrained;
+  const bool undrained = pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating;
   const double k_f = k_f_;
   const std::int32_t* kind = ps.kind();
   const std::int32_t* material = ps.material();
@@ -498,6 +538,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     eps_pv[i] = state.eps_pv;
   }
   plastic_updates_ = std::max(plastic_updates_, plastic);
+  if (pore_ == PorePressure::consolidating) advance_pore_flow(ps, dt);
 }
 
 std::size_t SoilModule::bytes() const {
@@ -583,6 +624,7 @@ nlohmann::json SoilModule::report() const {
               {"pore_pressure", pore_ == PorePressure::carried       ? "carried"
                                 : pore_ == PorePressure::dissipating ? "dissipating"
                                 : pore_ == PorePressure::undrained   ? "undrained"
+                                : pore_ == PorePressure::consolidating ? "consolidating"
                                                                      : "none (dry)"},
               {"wall_condition", wall_ == Wall::free_slip ? "free_slip"
                                  : wall_ == Wall::no_slip ? (rough_ ? "rough" : "no_slip")
@@ -594,7 +636,19 @@ nlohmann::json SoilModule::report() const {
                residual_particles_}});
   if (pore_ != PorePressure::none) out["largest initial pore pressure [Pa]"] = pore_largest_;
   if (pore_ == PorePressure::dissipating) out["pore_pressure_time tau [s]"] = pore_time_;
-  if (pore_ == PorePressure::undrained) out["pore_fluid_bulk_modulus K_f [Pa]"] = k_f_;
+  if (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating)
+    out["pore_fluid_bulk_modulus K_f [Pa]"] = k_f_;
+  if (pore_ == PorePressure::consolidating) {
+    nlohmann::json k = nlohmann::json::array();
+    for (const auto& m : materials_) k.push_back(m.k_h);
+    out["hydraulic_conductivity k [m/s], by material"] = k;
+    out["pore_fluid_density rho_w [kg/m3]"] = rho_w_;
+    out["drained_surface"] = drained_surface_;
+    out["flow sub-steps per step, mean"] =
+        flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;
+    out["flow sub-steps per step, most"] = flow_substeps_max_;
+  }
+  if (surface_pressure_ > 0) out["surface_pressure q [Pa]"] = surface_pressure_;
   if (initial_yield_excess_ > -1e300)
     out["initial stress: largest yield function f / (|tr sigma| + sqrt(J2) + c)"] =
         initial_yield_excess_;

@@ -38,6 +38,8 @@ struct SoilMaterial {
   double k0;         ///< K0 of the initial stress [-]
   double tan_delta;  ///< tan of the basal friction angle delta against the walls [-]
   double c_p;        ///< P-wave speed sqrt((K + 4G/3) / rho_0) [m/s]
+  /// Hydraulic conductivity k of pore_pressure = consolidating (Darcy: q = -k grad h) [m/s].
+  double k_h = 0;
 };
 
 class SoilModule : public Module {
@@ -100,6 +102,20 @@ class SoilModule : public Module {
   template <class K>
   void momentum_with(ParticleSet& particles, const NeighbourList& neighbours, const K& kernel);
   void compute_artificial_stress(ParticleSet& particles);
+  /// pore_pressure = consolidating: Darcy flow of the pore water over the step dt, in as many
+  /// explicit sub-steps as the flow's own stability needs (positions fixed within the step);
+  /// u and the total stress change together, the effective stress stays (soil_pore_flow.cc).
+  void advance_pore_flow(ParticleSet& particles, double dt);
+  /// du/dt of the flow into pore_rate_; returns the largest diagonal rate a_ii [1/s] (the
+  /// explicit sub-step must stay below 1 / a_ii).
+  template <class K>
+  double pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours,
+                         const K& kernel);
+  /// The acceleration of the free-surface load sph.soil.surface_pressure into surcharge_acc_.
+  void compute_surcharge(const ParticleSet& particles, const NeighbourList& neighbours);
+  /// The drained surface's lattice calibration: the Shepard sums of the rows of a regular
+  /// lattice below a flat free surface (drained_shepard_) at their distances (drained_depth_).
+  void calibrate_drained_surface();
   void read_initial_stress(ParticleSet& particles) const;
   /// Field::pore_pressure from the file's dataset pore_pressure (soil particles in id order).
   void read_pore_pressure(ParticleSet& particles) const;
@@ -143,10 +159,23 @@ class SoilModule : public Module {
   bool separation_ = false;
   /// Pore pressure of the particle file, carried with the particles: Field::stress is then the
   /// total stress and the law acts on sigma + u I (sph.soil.pore_pressure).
-  enum class PorePressure { none, carried, dissipating, undrained };
+  enum class PorePressure { none, carried, dissipating, undrained, consolidating };
   PorePressure pore_ = PorePressure::none;
   double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
   double k_f_ = 0;               ///< pore fluid bulk modulus K_f of undrained [Pa]
+  double rho_w_ = 1000;          ///< pore water density rho_w (consolidating) [kg/m3]
+  bool drained_surface_ = true;  ///< the free surface is drained at u = 0 (consolidating)
+  /// sph.soil.surface_pressure: a uniform load q on the body's free surface [Pa].
+  double surface_pressure_ = 0;
+  std::vector<double> surcharge_acc_;  ///< its acceleration per particle [m/s2]
+  std::vector<double> pore_rate_;      ///< du/dt of the flow per particle [Pa/s]
+  std::vector<double> wall_phi_;  ///< phi = u - rho_w g . x of each wall particle's image [Pa]
+  std::vector<double> drained_shepard_, drained_depth_;  ///< calibrate_drained_surface [-, m]
+  double drained_interior_ = 1;  ///< the lattice interior's Shepard sum [-]
+  const NeighbourList* flow_neighbours_ = nullptr;  ///< the step's list (configuration_rates)
+  long flow_substeps_ = 0;       ///< flow sub-steps, all steps
+  long flow_steps_ = 0;          ///< steps with flow
+  long flow_substeps_max_ = 0;   ///< most flow sub-steps in one step
   double pore_largest_ = 0;      ///< largest |u| of the file [Pa]
   bool trigger_ = false;         ///< the runout starts with pore_pressure_trigger
   /// sph.soil.residual_zone: where the particles start fully softened (a failure trigger).

@@ -259,6 +259,7 @@ void SoilModule::velocity_gradient_with(ParticleSet& ps, const NeighbourList& nl
 }
 
 void SoilModule::configuration_rates(ParticleSet& ps, const NeighbourList& nl) {
+  flow_neighbours_ = &nl;  // the flow of update_configuration runs on this step's positions
   with_kernel(env_, [&](const auto& k) {
     geometry_pass(ps, nl, k);
     velocity_gradient_with(ps, nl, k);
@@ -444,6 +445,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const std::int32_t* material = ps.material();
   const SoilMaterial* table = materials_.data();
   const double* gravity = env_.gravity.data();
+  const double* surcharge = surface_pressure_ > 0 ? surcharge_acc_.data() : nullptr;
   double mu_max = 0;
 #if defined(__AVX2__)
   // The 2D sums below read, per neighbour, sigma_j / rho_j^2 (xx, yy, xy) and rho_j as one
@@ -677,6 +679,8 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
           for (int d = 0; d < D; ++d) a[d] -= raise * vt[d] / vt_norm;
       }
     }
+    if (surcharge)
+      for (int d = 0; d < D; ++d) a[d] += surcharge[D * i + d];
     for (int d = 0; d < D; ++d) {
       if (friction) a[d] += aw[d];  // aw holds the friction traction alone by now
       // Local damping against the unbalanced force, component by component (Cundall 1987).
@@ -691,6 +695,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
 }
 
 void SoilModule::interact(ParticleSet& ps, const NeighbourList& nl) {
+  if (surface_pressure_ > 0) compute_surcharge(ps, nl);
   with_kernel(env_, [&](const auto& k) { momentum_with(ps, nl, k); });
   geometry_fresh_ = false;
 }

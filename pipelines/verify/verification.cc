@@ -29,6 +29,7 @@ int verify_column_collapse(const VerifyOptions& options);
 int verify_fem_charny(const VerifyOptions& options);
 int verify_fem_kozeny(const VerifyOptions& options);
 int verify_fem_gardner(const VerifyOptions& options);
+int verify_terzaghi(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -73,6 +74,8 @@ const std::vector<VerificationCase>& verification_cases() {
       {"column-collapse", "granular columns of aspect ratio 0.5 to 4 collapsing onto a rough "
        "base: deposit run-out (two ways) and final wall height against Lube et al. (2005)",
        verify_column_collapse},
+      {"terzaghi", "two-phase soil: a saturated column loaded on its drained top consolidates; "
+       "U(T_v) and the isochrones against Terzaghi's series", verify_terzaghi},
   };
   return cases;
 }

@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 #include <random>
 
 #include "core/hdf5_file.h"
@@ -557,4 +559,192 @@ TEST(Soil, ViscousDampingDecaysAFreeMotionExponentially) {
   // Local damping: -xi_l |a + b| sign v with a + b = 0 here adds nothing.
   EXPECT_DOUBLE_EQ(b.ps.data(Field::acceleration)[0], -8.0);
   EXPECT_DOUBLE_EQ(b.ps.data(Field::acceleration)[1], 0.0);
+}
+
+namespace {
+/// A soil block of n x n particles (2D, dp = 0.01 m, g = 9.81 m/s2 down) with the effective
+/// stress -1e5 Pa and the pore pressure u(x, y) of a particle file, pore_pressure =
+/// consolidating at K_f = 1e8 Pa and rho_w = 1000 kg/m3; every face of the block is free.
+struct FlowBlock {
+  Environment env;
+  std::unique_ptr<SoilModule> soil;
+  std::unique_ptr<Block> block;
+};
+
+FlowBlock flow_block(int n, const std::function<double(double, double)>& u_of,
+                     const std::map<std::string, std::string>& keys, const std::string& name) {
+  FlowBlock f;
+  f.env = environment(2);
+  f.env.gravity = {0, -9.81, 0};
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("soil_test_" + name + ".h5")).string();
+  {
+    std::vector<double> stress, u;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double si[6] = {-1e5, -1e5, -1e5, 0, 0, 0};
+        stress.insert(stress.end(), si, si + 6);
+        u.push_back(u_of((i + 0.5) * f.env.dp, (j + 0.5) * f.env.dp));
+      }
+    core::Hdf5Writer w(file);
+    w.write("stress", stress);
+    w.write("pore_pressure", u);
+    w.close();
+  }
+  f.soil = std::make_unique<SoilModule>(
+      soil_parameters(with(with(elastic, {{"sph.soil.initial_stress", "file"},
+                                          {"sph.soil.initial_stress_file", file},
+                                          {"sph.soil.pore_pressure", "consolidating"},
+                                          {"sph.soil.pore_fluid_bulk_modulus", "1e8"},
+                                          {"sph.soil.pore_fluid_density", "1000"}}),
+                           keys)),
+      f.env);
+  f.block = std::make_unique<Block>(make_block(f.env, *f.soil, n));
+  f.soil->initialize(f.block->ps);
+  std::filesystem::remove(file);
+  return f;
+}
+
+/// du/dt of the flow alone over one short step of a block at rest [Pa/s].
+std::vector<double> flow_rate(FlowBlock& f, double dt) {
+  const std::vector<double> before(f.block->ps.data(Field::pore_pressure),
+                                   f.block->ps.data(Field::pore_pressure) + f.block->ps.size());
+  f.soil->configuration_rates(f.block->ps, f.block->neighbours);
+  f.soil->update_configuration(f.block->ps, dt);
+  std::vector<double> rate(before.size());
+  for (std::size_t i = 0; i < rate.size(); ++i)
+    rate[i] = (f.block->ps.data(Field::pore_pressure)[i] - before[i]) / dt;
+  return rate;
+}
+}  // namespace
+
+TEST(Soil, ConsolidatingFlowIsBrookshawsLaplacianOfThePiezometricPressure) {
+  // phi = u - rho_w g . x = u + rho_w g y. With u hydrostatic below the block's top plus c x^2,
+  // phi = const + c x^2: inside (three layers from every face: the full support of 2h) the
+  // rate is K_f k / gamma_w 2 c lambda with the lattice sum lambda = sum_j V_j (-F_ij) x_ij^2
+  // r^2 / (r^2 + eta^2) (the continuum's 1), the hydrostatic part giving no flow; a linear phi
+  // gives none at all. The sum is symmetric, so the mean of the quadratic's x_ij terms cancels.
+  const int n = 16;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6, c = 1e6;
+  const std::map<std::string, std::string> keys = {{"sph.soil.hydraulic_conductivity", "1e-6"}};
+  FlowBlock quad = flow_block(
+      n, [&](double x, double y) { return gamma_w * (top - y) + c * (x - 0.08) * (x - 0.08); },
+      keys, "flow_quadratic");
+  const std::vector<double> rate = flow_rate(quad, 1e-7);
+  const WendlandC2<2> kernel(quad.env.h);
+  const double eta2 = 0.01 * quad.env.h * quad.env.h;
+  double lambda = 0;
+  for (int a = -4; a <= 4; ++a)
+    for (int b = -4; b <= 4; ++b) {
+      const double r2 = (a * a + b * b) * dp * dp;
+      if (r2 > 0) lambda -= dp * dp * kernel.gradient_factor(std::sqrt(r2)) * a * a * dp * dp * r2 / (r2 + eta2);
+    }
+  EXPECT_NEAR(lambda, 1.0, 0.02);
+  const double expected = K_f * k / gamma_w * 2 * c * lambda;
+  int inside = 0;
+  for (std::size_t i = 0; i < quad.block->ps.size(); ++i) {
+    if (!quad.block->interior(i, 3)) continue;
+    EXPECT_NEAR(rate[i], expected, 1e-6 * expected) << i;
+    ++inside;
+  }
+  EXPECT_EQ(inside, (n - 6) * (n - 6));
+  FlowBlock linear = flow_block(
+      n, [&](double x, double y) { return gamma_w * (top - y) + 3e5 * x; }, keys, "flow_linear");
+  const std::vector<double> none = flow_rate(linear, 1e-7);
+  for (std::size_t i = 0; i < linear.block->ps.size(); ++i)
+    if (linear.block->interior(i, 3)) EXPECT_NEAR(none[i], 0.0, 1e-6 * expected) << i;
+}
+
+TEST(Soil, ADrainedFreeSurfaceHoldsTheWaterTableAndDrainsAnExcess) {
+  // The free surface drains at u = 0: with the water table at the block's top the top row
+  // (away from the block's sides) stays hydrostatic, to round-off of the flow's scale
+  // K_f k / dp; the free sides and bottom, where u > 0, drain (du/dt < 0). An excess pore
+  // pressure drains through the top and nowhere inside.
+  const int n = 16;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6;
+  const std::map<std::string, std::string> keys = {{"sph.soil.hydraulic_conductivity", "1e-6"}};
+  const double scale = K_f * k / dp;
+  for (const double excess : {0.0, 1e4}) {
+    FlowBlock f = flow_block(
+        n, [&](double, double y) { return gamma_w * (top - y) + excess; }, keys,
+        "drained_surface");
+    const std::vector<double> rate = flow_rate(f, 1e-7);
+    const double* x = f.block->ps.data(Field::position);
+    for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+      const long col = std::lround(x[2 * i] / dp - 0.5), row = std::lround(x[2 * i + 1] / dp - 0.5);
+      const bool away_from_sides = col >= 3 && col < n - 3;
+      if (row == n - 1 && away_from_sides) {
+        if (excess == 0)
+          EXPECT_NEAR(rate[i], 0.0, 1e-9 * scale) << i;
+        else
+          EXPECT_LT(rate[i], -0.1 * scale) << i;
+      }
+      if (col == 0 || col == n - 1 || row == 0) EXPECT_LT(rate[i], 0.0) << i;
+      if (f.block->interior(i, 3)) EXPECT_NEAR(rate[i], 0.0, 1e-9 * scale) << i;
+    }
+  }
+}
+
+TEST(Soil, ConsolidatingFlowSubStepsAsItsStabilityNeedsAndStaysMonotone) {
+  // k = 1e-2 m/s at K_f = 1e8: a step of 1e-4 s is far beyond the flow's explicit limit, so the
+  // flow takes sub-steps (run.json counts them), and the drained excess stays between 0 and
+  // its initial value (no overshoot).
+  const double u0 = 1e4;
+  FlowBlock f = flow_block(
+      12, [&](double, double) { return u0; },
+      {{"sph.soil.hydraulic_conductivity", "1e-2"}}, "flow_substeps");
+  f.env.gravity = {0, 0, 0};
+  flow_rate(f, 1e-4);
+  const nlohmann::json report = f.soil->report();
+  EXPECT_GT(report["flow sub-steps per step, most"].get<double>(), 10.0);
+  const double* u = f.block->ps.data(Field::pore_pressure);
+  double lowest = 1e300, highest = -1e300;
+  for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+    lowest = std::min(lowest, u[i]);
+    highest = std::max(highest, u[i]);
+  }
+  EXPECT_GE(lowest, -1e-9 * u0);
+  EXPECT_LE(highest, u0 * (1 + 1e-12));
+  EXPECT_LT(lowest, 0.5 * u0);  // it did drain
+}
+
+TEST(Soil, ASurfacePressurePushesOnTheFreeSurfaceWithItsLoad) {
+  // sph.soil.surface_pressure q: the momentum sum of sigma + q I less that of sigma. On a free
+  // block (all faces free) the net force vanishes (a uniform pressure on a closed surface), the
+  // inside feels nothing, and the columns of the upper half away from the block's sides are
+  // pushed down by q times their width within the lattice sum of the surface layer (1 %).
+  const Environment env = environment(2);
+  const int n = 16;
+  const double q = 1e4, dp = env.dp;
+  std::vector<std::vector<double>> acc;
+  for (const char* load : {"0", "1e4"}) {
+    SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.surface_pressure", load},
+                                                   {"sph.soil.alpha_pi", "0"}})),
+                    env);
+    Block b = make_block(env, soil, n);
+    soil.initialize(b.ps);
+    soil.prepare(b.ps, b.neighbours);
+    soil.interact(b.ps, b.neighbours);
+    const double* a = b.ps.data(Field::acceleration);
+    acc.emplace_back(a, a + 2 * b.ps.size());
+    if (acc.size() == 2) {
+      const double m = soil.density() * dp * dp;
+      const double* x = b.ps.data(Field::position);
+      double net[2] = {0, 0}, upper = 0;
+      for (std::size_t i = 0; i < b.ps.size(); ++i) {
+        const double da[2] = {acc[1][2 * i] - acc[0][2 * i], acc[1][2 * i + 1] - acc[0][2 * i + 1]};
+        net[0] += m * da[0];
+        net[1] += m * da[1];
+        const long col = std::lround(x[2 * i] / dp - 0.5);
+        if (x[2 * i + 1] > 0.5 * n * dp && col >= 3 && col < n - 3) upper += m * da[1];
+        if (b.interior(i, 3)) {
+          EXPECT_NEAR(da[0], 0.0, 1e-9 * q / (soil.density() * dp));
+          EXPECT_NEAR(da[1], 0.0, 1e-9 * q / (soil.density() * dp));
+        }
+      }
+      EXPECT_NEAR(net[0], 0.0, 1e-9 * q * n * dp);
+      EXPECT_NEAR(net[1], 0.0, 1e-9 * q * n * dp);
+      EXPECT_NEAR(upper, -q * (n - 6) * dp, 0.01 * q * (n - 6) * dp);
+    }
+  }
 }

@@ -1,0 +1,218 @@
+// Terzaghi's consolidation: the excess pore pressure of a loaded column draining through its
+// top, against the series solution.
+#include "pipelines/verify/terzaghi.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/hdf5_file.h"
+#include "core/log.h"
+#include "pipelines/scene.h"
+#include "pipelines/verify/case_runner.h"
+#include "sph/sph_stage.h"
+
+namespace geohazard::pipelines {
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+/// Targets of the issue: U(T_v) within 2 %, the isochrones within 3 % (of u0).
+constexpr double degree_target = 0.02;
+constexpr double isochrone_target = 0.03;
+const std::vector<double> observed_tv = {0.1, 0.2, 0.5, 1.0};
+const std::vector<double> isochrone_depths = {0.25, 0.5, 0.75, 1.0};
+}  // namespace
+
+double terzaghi_excess(double zeta, double tv) {
+  double sum = 0;
+  for (int m = 0; m < 100000; ++m) {
+    const double M = pi * (2 * m + 1) / 2;
+    const double term = 2 / M * std::sin(M * zeta) * std::exp(-M * M * tv);
+    sum += term;
+    if (std::abs(2 / M * std::exp(-M * M * tv)) < 1e-12) break;
+  }
+  return sum;
+}
+
+double terzaghi_degree(double tv) {
+  double sum = 0;
+  for (int m = 0; m < 100000; ++m) {
+    const double M = pi * (2 * m + 1) / 2;
+    const double term = 2 / (M * M) * std::exp(-M * M * tv);
+    sum += term;
+    if (term < 1e-14) break;
+  }
+  return 1 - sum;
+}
+
+TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
+  const double dp = 0.04 / std::pow(2.0, level);
+  const std::string scene_file = options.scenes_dir + "/terzaghi.prm";
+  const std::string name = "terzaghi-level" + std::to_string(level);
+  // The scene's column and material.
+  std::vector<double> block;
+  double g = 0, rho = 0, rho_w = 0, E = 0, nu = 0, k_f = 0, k = 0, q = 0;
+  {
+    Scene s(scene_file, {setting("sph.dp", dp)});
+    const auto& prm = s.parameters();
+    block = prm.tuples("geometry.fluid").front();
+    g = prm.real("sph.gravity");
+    rho = prm.real("sph.soil.density");
+    rho_w = prm.real("sph.soil.pore_fluid_density");
+    E = prm.real("sph.soil.youngs_modulus");
+    nu = prm.real("sph.soil.poisson_ratio");
+    k_f = prm.real("sph.soil.pore_fluid_bulk_modulus");
+    k = prm.real("sph.soil.hydraulic_conductivity");
+    q = prm.real("sph.soil.surface_pressure");
+  }
+  const double H = block[3] - block[1], top = block[3];
+  const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));  // oedometric modulus
+  const double k0 = nu / (1 - nu);
+  const double gamma_w = rho_w * g;
+  const double c_v = k / (gamma_w * (1 / M + 1 / k_f));
+  TerzaghiLevel out;
+  out.u0 = q * k_f / (M + k_f);
+  const double d_sigma = q - out.u0;  // the skeleton's share of the undrained load [Pa]
+  const double s_final = out.u0 * H / M;  // settlement from the undrained state to the drained
+
+  // The loaded column as a particle file: the effective stress of the buoyant weight plus the
+  // skeleton's share of q, and u = gamma_w depth + u0.
+  const std::string file = options.output_dir + "/runs/" + name + "-column.h5";
+  std::filesystem::create_directories(options.output_dir + "/runs");
+  {
+    std::vector<double> x, stress, u;
+    const long nx = std::lround((block[2] - block[0]) / dp), nz = std::lround(H / dp);
+    for (long j = 0; j < nz; ++j)
+      for (long i = 0; i < nx; ++i) {
+        const double y = block[1] + (j + 0.5) * dp, depth = top - y;
+        x.push_back(block[0] + (i + 0.5) * dp);
+        x.push_back(y);
+        const double sv = -((rho - rho_w) * g * depth + d_sigma);
+        for (double c : {k0 * sv, sv, k0 * sv, 0.0, 0.0, 0.0}) stress.push_back(c);
+        u.push_back(gamma_w * depth + out.u0);
+      }
+    core::Hdf5Writer w(file);
+    w.write("position", x);
+    w.write("stress", stress);
+    w.write("pore_pressure", u);
+    w.close();
+  }
+  std::vector<double> times;
+  for (double tv : observed_tv) times.push_back(tv * H * H / c_v);
+  auto observer = [&](double t, const sph::ParticleSet& ps) {
+    const double* x = ps.data(sph::Field::position);
+    const double* x0 = ps.data(sph::Field::initial_position);
+    const double* u = ps.data(sph::Field::pore_pressure);
+    double surface = -1e300;
+    for (std::size_t i = 0; i < ps.n_active(); ++i)
+      if (ps.kind()[i] == sph::Kind::fluid) surface = std::max(surface, x[2 * i + 1]);
+    surface += 0.5 * dp;
+    // Rows by their initial depth: mean depth now and mean u_e.
+    std::map<long, std::array<double, 3>> rows;  // depth sum, u_e sum, count
+    double ue_sum = 0, top_settlement = 0, top_count = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < ps.n_active(); ++i) {
+      if (ps.kind()[i] != sph::Kind::fluid) continue;
+      const double depth = surface - x[2 * i + 1];
+      const double ue = u[i] - gamma_w * depth;
+      const long row = std::lround((top - x0[2 * i + 1]) / dp - 0.5);
+      auto& r = rows[row];
+      r[0] += depth;
+      r[1] += ue;
+      r[2] += 1;
+      ue_sum += ue;
+      ++count;
+      if (row == 0) {
+        top_settlement += x0[2 * i + 1] - x[2 * i + 1];
+        top_count += 1;
+      }
+    }
+    const double tv = c_v * t / (H * H);
+    out.tv.push_back(tv);
+    out.u_pore.push_back(1 - ue_sum / double(count) / out.u0);
+    out.u_settlement.push_back(top_settlement / top_count / s_final);
+    out.u_exact.push_back(terzaghi_degree(tv));
+    std::vector<double> depth, ue;
+    for (const auto& [row, r] : rows) {
+      depth.push_back(r[0] / r[2]);
+      ue.push_back(r[1] / r[2] / out.u0);
+    }
+    std::vector<double> iso;
+    for (double zeta : isochrone_depths) {
+      // Below the last row's centre the gradient vanishes at the impermeable base: its value.
+      const double z = std::min(zeta * H, depth.back());
+      iso.push_back(interpolate(depth, ue, z));
+    }
+    out.isochrone.push_back(iso);
+  };
+  const CaseRun run = run_case(options, scene_file,
+                               {setting("sph.dp", dp), "geometry.fluid=",
+                                "geometry.particle_file=" + file,
+                                "sph.soil.initial_stress=file",
+                                "output.fields=velocity, stress, pore_pressure, id",
+                                setting("sph.end_time", times.back() * (1 + 1e-9))},
+                               name, times, observer);
+  const nlohmann::json report = run.scene->sph_stage()->module(0).report();
+  out.flow_substeps = report.value("flow sub-steps per step, mean", 0.0);
+  out.flow_substeps_max = report.value("flow sub-steps per step, most", 0.0);
+  out.result = level_result(run, level, dp);
+  out.dt = out.result.steps > 0 ? times.back() / double(out.result.steps) : 0.0;
+  for (std::size_t k2 = 0; k2 < out.tv.size(); ++k2) {
+    const double exact = out.u_exact[k2];
+    out.degree_error = std::max(out.degree_error, std::abs(out.u_pore[k2] - exact) / exact);
+    out.settlement_error =
+        std::max(out.settlement_error, std::abs(out.u_settlement[k2] - exact) / exact);
+    for (std::size_t c = 0; c < isochrone_depths.size(); ++c) {
+      const double series = terzaghi_excess(isochrone_depths[c], out.tv[k2]);
+      out.isochrone_error =
+          std::max(out.isochrone_error, std::abs(out.isochrone[k2][c] - series));
+    }
+  }
+  out.result.error = std::max({out.degree_error, out.settlement_error, out.isochrone_error});
+  out.result.passed = out.tv.size() == observed_tv.size() &&
+                      out.degree_error <= degree_target &&
+                      out.settlement_error <= degree_target &&
+                      out.isochrone_error <= isochrone_target;
+  return out;
+}
+
+int verify_terzaghi(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = false;
+  for (int k = 0; k < options.levels; ++k) {
+    const TerzaghiLevel l = run_terzaghi_level(options, k);
+    passed = l.result.passed;
+    for (std::size_t t = 0; t < l.tv.size(); ++t) {
+      std::vector<double> row = {double(k), l.result.dp, double(l.result.particles),
+                                 double(l.result.steps), l.result.wall_seconds, l.tv[t],
+                                 l.u_exact[t], l.u_pore[t], l.u_settlement[t]};
+      for (std::size_t c = 0; c < isochrone_depths.size(); ++c) {
+        row.push_back(l.isochrone[t][c]);
+        row.push_back(terzaghi_excess(isochrone_depths[c], l.tv[t]));
+      }
+      row.insert(row.end(), {l.dt, l.flow_substeps, l.flow_substeps_max, l.result.error,
+                             l.result.passed ? 1.0 : 0.0});
+      rows.push_back(row);
+    }
+    std::ostringstream m;
+    m << "  terzaghi level " << k << ": dp = " << l.result.dp << " m, " << l.result.particles
+      << " particles, " << l.result.steps << " steps (dt " << l.dt << " s, flow sub-steps "
+      << l.flow_substeps << " mean, " << l.flow_substeps_max << " most), "
+      << l.result.wall_seconds << " s; U error " << 100 * l.degree_error
+      << " % (pore pressure), " << 100 * l.settlement_error
+      << " % (settlement); isochrones within " << 100 * l.isochrone_error << " % of u0";
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/terzaghi.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "T_v", "U exact",
+               "U from u_e", "U from settlement", "u_e/u0 z/H=0.25", "series 0.25",
+               "u_e/u0 z/H=0.5", "series 0.5", "u_e/u0 z/H=0.75", "series 0.75",
+               "u_e/u0 z/H=1", "series 1", "dt [s]", "flow sub-steps mean",
+               "flow sub-steps most", "error (largest of the three)", "passed"},
+              rows);
+  return passed ? 0 : 1;
+}
+
+}  // namespace geohazard::pipelines

@@ -1,0 +1,40 @@
+#pragma once
+/// Terzaghi's consolidation (pipelines/scenes/terzaghi.prm): a saturated elastic column loaded
+/// on its drained top at t = 0, the two-phase mixture of sph.soil.pore_pressure = consolidating.
+/// The excess pore pressure against Terzaghi's series, and the degree of consolidation U(T_v)
+/// from the pore pressure and from the settlement.
+
+#include <vector>
+
+#include "pipelines/verify/verification.h"
+
+namespace geohazard::pipelines {
+
+/// u_e / u0 at depth z below the drained top of a layer of drainage length H (zeta = z / H) at
+/// T_v: sum_m (2 / M) sin(M zeta) exp(-M^2 T_v), M = pi (2m + 1) / 2, summed until the terms
+/// fall below 1e-12.
+double terzaghi_excess(double zeta, double tv);
+/// U(T_v) = 1 - sum_m (2 / M^2) exp(-M^2 T_v).
+double terzaghi_degree(double tv);
+
+struct TerzaghiLevel {
+  LevelResult result;  ///< error: the largest of the U and isochrone errors over the T_v
+  std::vector<double> tv;          ///< T_v of the observations
+  std::vector<double> u_pore;      ///< U from the excess pore pressure, 1 - mean(u_e) / u0
+  std::vector<double> u_settlement;  ///< U from the settlement of the top, s / s_final
+  std::vector<double> u_exact;     ///< terzaghi_degree(T_v)
+  /// u_e / u0 at z / H = 0.25, 0.5, 0.75, 1 (the rows' means, interpolated), per T_v.
+  std::vector<std::vector<double>> isochrone;
+  double degree_error = 0;     ///< max |U_pore - U| / U over the T_v [-]
+  double settlement_error = 0; ///< max |U_settlement - U| / U over the T_v [-]
+  double isochrone_error = 0;  ///< max |u_e / u0 - series| at the four depths over the T_v [-]
+  double u0 = 0;               ///< undrained excess pore pressure q K_f / (M + K_f) [Pa]
+  double dt = 0;               ///< mechanical time step, mean [s]
+  double flow_substeps = 0;    ///< flow sub-steps per mechanical step, mean
+  double flow_substeps_max = 0;
+};
+
+/// Runs level k (dp = 0.04 m / 2^k).
+TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level);
+
+}  // namespace geohazard::pipelines

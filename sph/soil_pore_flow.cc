@@ -1,0 +1,275 @@
+// The SPH soil module's pore water flow (pore_pressure = consolidating) and the load on its free
+// surface (surface_pressure).
+//
+// Flow: Biot's mixture with incompressible grains and the pore water's storage 1 / K_f,
+//   du/dt = K_f (-tr D + div(k / gamma_w grad phi)),   phi = u - rho_w g . x,
+// the volume part in the stress update (as undrained), the Darcy part here, with the Laplacian
+// of Brookshaw (1985) and Cleary & Monaghan (1999):
+//   div(k grad phi)_i = sum_j V_j 2 k_ij (phi_i - phi_j) F_ij r^2 / (r^2 + eta^2),
+// F_ij = (1/r) dW/dr, k_ij the harmonic mean. Walls are impermeable: a wall particle holds the
+// phi of its mirror image in the soil, so that the wall is a plane of symmetry of phi (leaving
+// the walls out of the sum instead halves the curvature the sum sees next to them: the column
+// then drains as one about a spacing longer). A drained free surface: the neighbours missing beyond it hold u continued linearly
+// through 0 at the surface, u_j = u_i (x_ij . n + d) / d with n the outward normal and d the
+// depth of particle i below the surface. Their part of the sum needs only the first moment of
+// the missing support, which is minus that of the present one (S1 = sum_present w_ij x_ij, the
+// full support's being 0): 2 k_i (-u_i |S1| / d + rho_w g . S1). It vanishes for a hydrostatic
+// u = rho_w g d with the water table at the surface. The depth d comes from the particle's
+// Shepard sum, against that of the rows of a regular lattice below a flat surface.
+#include <algorithm>
+#include <cmath>
+
+#include "sph/soil.h"
+
+namespace geohazard::sph {
+
+namespace {
+/// A particle whose Shepard sum is below this share of the lattice interior's lies within the
+/// kernel's reach of a free surface (on the lattice: the top two rows at h = 1.5 dp).
+constexpr double surface_share = 0.99;
+/// The smallest depth below the surface a particle is given [dp] (a lone particle at a corner).
+constexpr double smallest_depth = 0.25;
+/// The explicit flow sub-step keeps dt a_ii at most this (stable below 1, free of overshoot
+/// below 1/2).
+constexpr double flow_courant = 0.5;
+}  // namespace
+
+void SoilModule::calibrate_drained_surface() {
+  // Rows of a regular lattice below a flat surface at y = 0, particle i at depth (k + 1/2) dp.
+  const int D = env_.dim;
+  const double dp = env_.dp, volume = std::pow(dp, D);
+  drained_shepard_.clear();
+  drained_depth_.clear();
+  with_kernel(env_, [&](const auto& kernel) {
+    const int reach = static_cast<int>(std::ceil(kernel.support() / dp)) + 1;
+    auto shepard = [&](double depth, bool full) {
+      double sum = 0;
+      for (int a = -reach; a <= reach; ++a)
+        for (int c = (D == 3 ? -reach : 0); c <= (D == 3 ? reach : 0); ++c)
+          for (int b = -reach; b <= reach; ++b) {
+            const double y = b * dp;  // relative to particle i
+            if (!full && y > depth) continue;  // beyond the surface
+            const double r = std::sqrt(a * a * dp * dp + y * y + c * c * dp * dp);
+            sum += volume * kernel.w(r);
+          }
+      return sum;
+    };
+    const double interior = shepard(0, true);
+    for (int k = 0;; ++k) {
+      const double depth = (k + 0.5) * dp;
+      const double share = shepard(depth, false) / interior;
+      drained_shepard_.push_back(share);
+      drained_depth_.push_back(depth);
+      if (share >= 1.0 - 1e-12 || depth > kernel.support()) break;
+    }
+    drained_interior_ = interior;
+  });
+}
+
+template <class K>
+double SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
+                                   const K& kernel) {
+  constexpr int D = K::dimension;
+  const std::size_t n = ps.n_active();
+  const double* x = ps.data(Field::position);
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  const double* u = ps.data(Field::pore_pressure);
+  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  const SoilMaterial* table = materials_.data();
+  double g2 = 0;
+  for (int d = 0; d < D; ++d) g2 += env_.gravity[d] * env_.gravity[d];
+  const double gamma_w = rho_w_ * std::sqrt(g2);
+  const double coefficient = k_f_ / (gamma_w > 0 ? gamma_w : rho_w_);
+  const double rho_w = rho_w_, eta2 = 0.01 * env_.h * env_.h, w0 = kernel.w(0.0);
+  const double* gravity = env_.gravity.data();
+  const bool drained = drained_surface_;
+  const double inv_interior = 1.0 / drained_interior_;
+  const double least_depth = smallest_depth * env_.dp;
+  const std::vector<double>& shares = drained_shepard_;
+  const std::vector<double>& depths = drained_depth_;
+  pore_rate_.resize(n);
+  wall_phi_.resize(n);
+  double* rate = pore_rate_.data();
+  double* wall_phi = wall_phi_.data();
+  // A wall particle whose mirror image lies inside the soil (a Shepard sum of at least 1/2 there)
+  // lends the image's phi (over the soil within one spacing of the image, as the slip walls'
+  // image velocity, or the full support if none is that close): the wall is a plane of
+  // symmetry of phi, no flow through it, and the sum keeps its full support. One whose image
+  // lies outside (above the soil's surface) stands for the outside: NaN, left out as missing.
+  const double* image = ps.data(Field::wall_image);
+  const K narrow(0.5 * env_.dp);
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t i = 0; i < n; ++i) {
+    wall_phi[i] = std::nan("");
+    if (kind[i] != Kind::wall) continue;
+    double sum_n = 0, sum_w = 0, phi_n = 0, phi_w = 0, shepard = 0;
+    for (const std::uint32_t* it = nl.image_begin(i); it != nl.image_end(i); ++it) {
+      const std::uint32_t j = *it;
+      double r2 = 0, gx = 0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = image[D * i + d] - x[D * j + d];
+        r2 += dx * dx;
+        gx += gravity[d] * x[D * j + d];
+      }
+      const double r = std::sqrt(r2), wn = narrow.w(r), w = kernel.w(r);
+      const double phi = u[j] - rho_w * gx;
+      sum_n += wn;
+      sum_w += w;
+      phi_n += wn * phi;
+      phi_w += w * phi;
+      shepard += m[j] / rho[j] * w;
+    }
+    if (shepard >= 0.5) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
+  }
+  double a_max = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) {
+      rate[i] = 0;
+      continue;
+    }
+    double gxi = 0;
+    for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
+    const double phi_i = u[i] - rho_w * gxi;
+    const double k_i = table[material[i]].k_h;
+    double sum = 0, diag = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
+      const std::uint32_t j = *it;
+      double dx[D], r2 = 0, gx = 0;
+      for (int d = 0; d < D; ++d) {
+        dx[d] = x[D * i + d] - x[D * j + d];
+        r2 += dx[d] * dx[d];
+        gx += gravity[d] * dx[d];
+      }
+      const bool wall_j = kind[j] == Kind::wall;
+      if (wall_j && std::isnan(wall_phi[j])) continue;  // beyond the surface: missing
+      const double r = std::sqrt(r2);
+      const double V = m[j] / rho[j];
+      const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
+      shepard += V * kernel.w(r);
+      for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
+      if (wall_j) {
+        sum += 2.0 * k_i * (phi_i - wall_phi[j]) * w;
+        diag -= 2.0 * k_i * w;
+        continue;
+      }
+      const double k_j = table[material[j]].k_h;
+      const double k_ij = 2.0 * k_i * k_j / (k_i + k_j);
+      sum += 2.0 * k_ij * ((u[i] - u[j]) - rho_w * gx) * w;
+      diag -= 2.0 * k_ij * w;
+    }
+    const double share = shepard * inv_interior;
+    if (drained && share < surface_share) {
+      // The depth below the surface from the lattice rows' Shepard sums: linear between two
+      // rows, and towards 0 above the top row.
+      double depth = depths.back();
+      if (share <= shares.front()) {
+        depth = depths.front() * share / shares.front();
+      } else {
+        for (std::size_t k = 1; k < shares.size(); ++k)
+          if (share < shares[k]) {
+            const double t = (share - shares[k - 1]) / (shares[k] - shares[k - 1]);
+            depth = depths[k - 1] + t * (depths[k] - depths[k - 1]);
+            break;
+          }
+      }
+      depth = std::max(depth, least_depth);
+      double s1 = 0, gs = 0;
+      for (int d = 0; d < D; ++d) {
+        s1 += S1[d] * S1[d];
+        gs += gravity[d] * S1[d];
+      }
+      s1 = std::sqrt(s1);
+      sum += 2.0 * k_i * (-u[i] * s1 / depth + rho_w * gs);
+      diag += 2.0 * k_i * s1 / depth;
+    }
+    rate[i] = coefficient * sum;
+    a_max = std::max(a_max, coefficient * diag);
+  }
+  return a_max;
+}
+
+void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
+  if (!flow_neighbours_ || dt <= 0) return;
+  const std::size_t n = ps.n_active();
+  double* u = ps.data(Field::pore_pressure);
+  double* s = ps.data(Field::stress);
+  const std::int32_t* kind = ps.kind();
+  double a_max = 0;
+  auto rates = [&] {
+    with_kernel(env_, [&](const auto& k) { a_max = pore_flow_rates(ps, *flow_neighbours_, k); });
+  };
+  rates();
+  const long substeps = std::max(1L, static_cast<long>(std::ceil(dt * a_max / flow_courant)));
+  const double dt_flow = dt / static_cast<double>(substeps);
+  const double* rate = pore_rate_.data();
+  for (long k = 0; k < substeps; ++k) {
+    if (k > 0) rates();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::fluid) continue;
+      // The flow changes u at a fixed effective stress: the total stress takes the change.
+      const double du = dt_flow * rate[i];
+      u[i] += du;
+      for (int c = 0; c < 3; ++c) s[6 * i + c] -= du;
+    }
+  }
+  flow_substeps_ += substeps;
+  flow_substeps_max_ = std::max(flow_substeps_max_, substeps);
+  ++flow_steps_;
+}
+
+void SoilModule::compute_surcharge(const ParticleSet& ps, const NeighbourList& nl) {
+  // The load q on the free surface: the momentum sum of the stress sigma + q I, whose free
+  // surface is traction free, less that of sigma. The difference is this sum of q alone; it
+  // vanishes inside the body, where the neighbourhood is full.
+  with_kernel(env_, [&](const auto& kernel) {
+    constexpr int D = std::decay_t<decltype(kernel)>::dimension;
+    const std::size_t n = ps.n_active();
+    const double* x = ps.data(Field::position);
+    const double* m = ps.data(Field::mass);
+    const double* rho = ps.data(Field::density);
+    const double* L = kernel_correction_ ? ps.data(Field::kernel_correction) : nullptr;
+    const std::int32_t* kind = ps.kind();
+    const bool multi = materials_.size() > 1;
+    const double q = surface_pressure_;
+    surcharge_acc_.assign(static_cast<std::size_t>(D) * n, 0.0);
+    double* acc = surcharge_acc_.data();
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::fluid) continue;
+      double a[D] = {};
+      for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
+        const std::uint32_t j = *it;
+        double dx[D], r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          dx[d] = x[D * i + d] - x[D * j + d];
+          r2 += dx[d] * dx[d];
+        }
+        const double F = kernel.gradient_factor(std::sqrt(r2));
+        const bool wall_j = kind[j] == Kind::wall;
+        // The same (corrected) kernel gradient and stress form as the momentum sum.
+        double grad[D];
+        for (int a2 = 0; a2 < D; ++a2) {
+          double g = dx[a2];
+          if (L) {
+            g = 0;
+            for (int b = 0; b < D; ++b)
+              g += (wall_j ? L[9 * i + 3 * a2 + b]
+                           : 0.5 * (L[9 * i + 3 * a2 + b] + L[9 * j + 3 * a2 + b])) *
+                   dx[b];
+          }
+          grad[a2] = F * g;
+        }
+        const double form = multi ? 2.0 / (rho[i] * rho[j])
+                                  : 1.0 / (rho[i] * rho[i]) + 1.0 / (rho[j] * rho[j]);
+        for (int d = 0; d < D; ++d) a[d] += m[j] * q * form * grad[d];
+      }
+      for (int d = 0; d < D; ++d) acc[D * i + d] = a[d];
+    }
+  });
+}
+
+}  // namespace geohazard::sph
