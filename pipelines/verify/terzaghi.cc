@@ -23,6 +23,13 @@ constexpr double degree_target = 0.02;
 constexpr double isochrone_target = 0.03;
 const std::vector<double> observed_tv = {0.1, 0.2, 0.5, 1.0};
 const std::vector<double> isochrone_depths = {0.25, 0.5, 0.75, 1.0};
+/// The saturated column at rest: sigma'_v = -gamma' z within 2 % of the overburden gamma_sat z
+/// below the top three layers (the dry K0 column's bound: the SPH error is one of the total
+/// stress, u being hydrostatic to 0.2 %), u hydrostatic within 1 % of gamma_w H, after this
+/// time [s].
+constexpr double saturated_stress_target = 0.02;
+constexpr double saturated_pore_target = 0.01;
+constexpr double saturated_column_time = 0.5;
 }  // namespace
 
 double terzaghi_excess(double zeta, double tv) {
@@ -47,58 +54,80 @@ double terzaghi_degree(double tv) {
   return 1 - sum;
 }
 
-TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
-  const double dp = 0.04 / std::pow(2.0, level);
-  const std::string scene_file = options.scenes_dir + "/terzaghi.prm";
-  const std::string name = "terzaghi-level" + std::to_string(level);
-  // The scene's column and material.
+namespace {
+/// The scene's column and material, and the column written as a particle file at t = 0+ of a
+/// load q on its drained top: the effective stress of the buoyant weight plus the skeleton's
+/// share of q, and u = gamma_w depth + u0 with the undrained u0 = q K_f / (M + K_f).
+struct Column {
+  double dp = 0, H = 0, top = 0, g = 0, rho = 0, rho_w = 0, M = 0, k0 = 0, k_f = 0, k = 0;
+  double gamma_w = 0, c_v = 0, q = 0, u0 = 0;
+  std::string scene_file, file;
+};
+
+Column write_column(const VerifyOptions& options, int level, const std::string& name, bool loaded) {
+  Column c;
+  c.dp = 0.04 / std::pow(2.0, level);
+  c.scene_file = options.scenes_dir + "/terzaghi.prm";
   std::vector<double> block;
-  double g = 0, rho = 0, rho_w = 0, E = 0, nu = 0, k_f = 0, k = 0, q = 0;
+  double E = 0, nu = 0;
   {
-    Scene s(scene_file, {setting("sph.dp", dp)});
+    Scene s(c.scene_file, {setting("sph.dp", c.dp)});
     const auto& prm = s.parameters();
     block = prm.tuples("geometry.fluid").front();
-    g = prm.real("sph.gravity");
-    rho = prm.real("sph.soil.density");
-    rho_w = prm.real("sph.soil.pore_fluid_density");
+    c.g = prm.real("sph.gravity");
+    c.rho = prm.real("sph.soil.density");
+    c.rho_w = prm.real("sph.soil.pore_fluid_density");
     E = prm.real("sph.soil.youngs_modulus");
     nu = prm.real("sph.soil.poisson_ratio");
-    k_f = prm.real("sph.soil.pore_fluid_bulk_modulus");
-    k = prm.real("sph.soil.hydraulic_conductivity");
-    q = prm.real("sph.soil.surface_pressure");
+    c.k_f = prm.real("sph.soil.pore_fluid_bulk_modulus");
+    c.k = prm.real("sph.soil.hydraulic_conductivity");
+    c.q = loaded ? prm.real("sph.soil.surface_pressure") : 0.0;
   }
-  const double H = block[3] - block[1], top = block[3];
-  const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));  // oedometric modulus
-  const double k0 = nu / (1 - nu);
-  const double gamma_w = rho_w * g;
-  const double c_v = k / (gamma_w * (1 / M + 1 / k_f));
-  TerzaghiLevel out;
-  out.u0 = q * k_f / (M + k_f);
-  const double d_sigma = q - out.u0;  // the skeleton's share of the undrained load [Pa]
-  const double s_final = out.u0 * H / M;  // settlement from the undrained state to the drained
-
-  // The loaded column as a particle file: the effective stress of the buoyant weight plus the
-  // skeleton's share of q, and u = gamma_w depth + u0.
-  const std::string file = options.output_dir + "/runs/" + name + "-column.h5";
+  c.H = block[3] - block[1];
+  c.top = block[3];
+  c.M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));  // oedometric modulus
+  c.k0 = nu / (1 - nu);
+  c.gamma_w = c.rho_w * c.g;
+  c.c_v = c.k / (c.gamma_w * (1 / c.M + 1 / c.k_f));
+  c.u0 = c.q * c.k_f / (c.M + c.k_f);
+  const double d_sigma = c.q - c.u0;  // the skeleton's share of the undrained load [Pa]
+  c.file = options.output_dir + "/runs/" + name + "-column.h5";
   std::filesystem::create_directories(options.output_dir + "/runs");
-  {
-    std::vector<double> x, stress, u;
-    const long nx = std::lround((block[2] - block[0]) / dp), nz = std::lround(H / dp);
-    for (long j = 0; j < nz; ++j)
-      for (long i = 0; i < nx; ++i) {
-        const double y = block[1] + (j + 0.5) * dp, depth = top - y;
-        x.push_back(block[0] + (i + 0.5) * dp);
-        x.push_back(y);
-        const double sv = -((rho - rho_w) * g * depth + d_sigma);
-        for (double c : {k0 * sv, sv, k0 * sv, 0.0, 0.0, 0.0}) stress.push_back(c);
-        u.push_back(gamma_w * depth + out.u0);
-      }
-    core::Hdf5Writer w(file);
-    w.write("position", x);
-    w.write("stress", stress);
-    w.write("pore_pressure", u);
-    w.close();
-  }
+  std::vector<double> x, stress, u;
+  const long nx = std::lround((block[2] - block[0]) / c.dp), nz = std::lround(c.H / c.dp);
+  for (long j = 0; j < nz; ++j)
+    for (long i = 0; i < nx; ++i) {
+      const double y = block[1] + (j + 0.5) * c.dp, depth = c.top - y;
+      x.push_back(block[0] + (i + 0.5) * c.dp);
+      x.push_back(y);
+      const double sv = -((c.rho - c.rho_w) * c.g * depth + d_sigma);
+      for (double v : {c.k0 * sv, sv, c.k0 * sv, 0.0, 0.0, 0.0}) stress.push_back(v);
+      u.push_back(c.gamma_w * depth + c.u0);
+    }
+  core::Hdf5Writer w(c.file);
+  w.write("position", x);
+  w.write("stress", stress);
+  w.write("pore_pressure", u);
+  w.close();
+  return c;
+}
+
+/// The overrides that run the scene on the column's particle file.
+std::vector<std::string> column_overrides(const Column& c, double end_time) {
+  return {setting("sph.dp", c.dp), "geometry.fluid=", "geometry.particle_file=" + c.file,
+          "sph.soil.initial_stress=file", "output.fields=velocity, stress, pore_pressure, id",
+          setting("sph.soil.surface_pressure", c.q), setting("sph.end_time", end_time)};
+}
+}  // namespace
+
+TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
+  const std::string name = "terzaghi-level" + std::to_string(level);
+  const Column col = write_column(options, level, name, true);
+  const double dp = col.dp, H = col.H, top = col.top, gamma_w = col.gamma_w, c_v = col.c_v;
+  TerzaghiLevel out;
+  out.u0 = col.u0;
+  const double s_final = out.u0 * H / col.M;  // settlement from the undrained state to the drained
+
   std::vector<double> times;
   for (double tv : observed_tv) times.push_back(tv * H * H / c_v);
   auto observer = [&](double t, const sph::ParticleSet& ps) {
@@ -147,12 +176,8 @@ TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
     }
     out.isochrone.push_back(iso);
   };
-  const CaseRun run = run_case(options, scene_file,
-                               {setting("sph.dp", dp), "geometry.fluid=",
-                                "geometry.particle_file=" + file,
-                                "sph.soil.initial_stress=file",
-                                "output.fields=velocity, stress, pore_pressure, id",
-                                setting("sph.end_time", times.back() * (1 + 1e-9))},
+  const CaseRun run = run_case(options, col.scene_file,
+                               column_overrides(col, times.back() * (1 + 1e-9)),
                                name, times, observer);
   const nlohmann::json report = run.scene->sph_stage()->module(0).report();
   out.flow_substeps = report.value("flow sub-steps per step, mean", 0.0);
@@ -176,6 +201,64 @@ TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
                       out.settlement_error <= degree_target &&
                       out.isochrone_error <= isochrone_target;
   return out;
+}
+
+SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, int level) {
+  const std::string name = "saturated-column-level" + std::to_string(level);
+  const Column col = write_column(options, level, name, false);
+  const CaseRun run =
+      run_case(options, col.scene_file, column_overrides(col, saturated_column_time), name);
+  const sph::ParticleSet& ps = run.scene->sph_stage()->particles(0);
+  const double* x = ps.data(sph::Field::position);
+  const double* s = ps.data(sph::Field::stress);
+  const double* u = ps.data(sph::Field::pore_pressure);
+  const double gamma_buoyant = (col.rho - col.rho_w) * col.g;
+  SaturatedColumnLevel out;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double depth = col.top - x[2 * i + 1];
+    const double u_exact = col.gamma_w * depth;
+    out.pore_error = std::max(out.pore_error, std::abs(u[i] - u_exact) / (col.gamma_w * col.H));
+    if (depth < 3 * col.dp) continue;  // below the top three layers, as the K0 column
+    const double effective = s[6 * i + 1] + u[i], exact = -gamma_buoyant * depth;
+    const double miss = std::abs(effective - exact);
+    out.stress_error = std::max(out.stress_error, miss / (col.rho * col.g * depth));
+    out.buoyant_error = std::max(out.buoyant_error, miss / std::abs(exact));
+  }
+  out.result = level_result(run, level, col.dp);
+  out.result.error = std::max(out.stress_error, out.pore_error);
+  out.result.passed = out.stress_error <= saturated_stress_target &&
+                      out.pore_error <= saturated_pore_target;
+  out.max_speed = run.summary.back()[5];
+  return out;
+}
+
+int verify_saturated_column(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = false;
+  for (int k = 0; k < options.levels; ++k) {
+    const SaturatedColumnLevel l = run_saturated_column_level(options, k);
+    passed = l.result.passed;
+    rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                    l.result.wall_seconds, l.result.error, l.stress_error, l.buoyant_error,
+                    l.pore_error,
+                    l.max_speed, l.result.passed ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  saturated-column level " << k << ": dp = " << l.result.dp << " m, "
+      << l.result.particles << " particles, " << l.result.steps << " steps, "
+      << l.result.wall_seconds << " s; sigma'_v within " << 100 * l.stress_error
+      << " % of gamma_sat z (" << 100 * l.buoyant_error
+      << " % of gamma' z) below the top three layers, u within " << 100 * l.pore_error
+      << " % of gamma_w H of hydrostatic, max speed " << l.max_speed << " m/s";
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/saturated-column.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "error (the larger)",
+               "max |sigma'_v - gamma' z| / (gamma_sat z) (z >= 3 dp)",
+               "max |sigma'_v - gamma' z| / (gamma' z) (z >= 3 dp)",
+               "max |u - gamma_w z| / (gamma_w H)", "max speed at end [m/s]", "passed"},
+              rows);
+  return passed ? 0 : 1;
 }
 
 int verify_terzaghi(const VerifyOptions& options) {

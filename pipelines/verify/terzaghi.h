@@ -2,7 +2,7 @@
 /// Terzaghi's consolidation (pipelines/scenes/terzaghi.prm): a saturated elastic column loaded
 /// on its drained top at t = 0, the two-phase mixture of sph.soil.pore_pressure = consolidating.
 /// The excess pore pressure against Terzaghi's series, and the degree of consolidation U(T_v)
-/// from the pore pressure and from the settlement.
+/// from the pore pressure and from the settlement; and the same column at rest, unloaded.
 
 #include <vector>
 
@@ -36,5 +36,19 @@ struct TerzaghiLevel {
 
 /// Runs level k (dp = 0.04 m / 2^k).
 TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level);
+
+/// The same column unloaded, saturated with the water table at its drained top, left at rest
+/// for 0.5 s: the effective stress is the buoyant weight, sigma'_v = -gamma' z, and u stays
+/// hydrostatic, gamma_w z (no flow).
+struct SaturatedColumnLevel {
+  LevelResult result;       ///< error: the larger of the two below
+  double stress_error = 0;  ///< max |sigma'_v - gamma' z| / (gamma_sat z), z >= 3 dp [-]
+  double buoyant_error = 0; ///< the same / (gamma' z) [-]
+  double pore_error = 0;    ///< max |u - gamma_w z| / (gamma_w H), every particle [-]
+  double max_speed = 0;     ///< at the end [m/s]
+};
+
+/// Runs level k (dp = 0.04 m / 2^k).
+SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, int level);
 
 }  // namespace geohazard::pipelines

@@ -30,6 +30,7 @@ int verify_fem_charny(const VerifyOptions& options);
 int verify_fem_kozeny(const VerifyOptions& options);
 int verify_fem_gardner(const VerifyOptions& options);
 int verify_terzaghi(const VerifyOptions& options);
+int verify_saturated_column(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -76,6 +77,8 @@ const std::vector<VerificationCase>& verification_cases() {
        verify_column_collapse},
       {"terzaghi", "two-phase soil: a saturated column loaded on its drained top consolidates; "
        "U(T_v) and the isochrones against Terzaghi's series", verify_terzaghi},
+      {"saturated-column", "two-phase soil: a saturated column at rest with its water table at "
+       "its drained top: sigma'_v = gamma' z and u hydrostatic", verify_saturated_column},
   };
   return cases;
 }

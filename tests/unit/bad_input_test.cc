@@ -131,6 +131,18 @@ const std::vector<BadCase> cases = {
     scene("unclosed_subsection", "unclosed_subsection.prm",
           {"unequal numbers of 'subsection' and 'end'"}),
     scene("missing_set", "missing_set.prm", {"Line <9>", "dp = 0.1"}),
+    // The consolidating pore water (two-phase soil) and the surface load.
+    scene("hydraulic_conductivity_zero", "consolidating_column.prm",
+          {"sph.soil.hydraulic_conductivity", "'0'", "1e-15"})
+        .with_args({"--set", "sph.soil.hydraulic_conductivity=0"})
+        .cli(),
+    scene("consolidating_without_bulk_modulus", "consolidating_column.prm",
+          {"sph.soil.pore_fluid_bulk_modulus", "consolidating"})
+        .with_args({"--set", "sph.soil.pore_pressure=consolidating", "--set",
+                    "sph.soil.pore_fluid_bulk_modulus=0"}),
+    scene("surface_pressure_friction_wall", "consolidating_column.prm",
+          {"sph.soil.surface_pressure", "friction"})
+        .with_args({"--set", "sph.soil.wall_condition=friction"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

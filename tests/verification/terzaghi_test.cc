@@ -48,3 +48,16 @@ TEST(Terzaghi, ALoadedColumnConsolidatesAsTerzaghisSeriesWithItsFlowSubStepped) 
   // Bounded here at 3 %, so that a worse flow fails.
   EXPECT_LT(fine.degree_error, 0.03);
 }
+
+TEST(SaturatedColumn, TheEffectiveStressIsTheBuoyantWeightAndThePorePressureStaysHydrostatic) {
+  // The column unloaded with its water table at the drained top, 0.5 s at rest (dp = H/50):
+  // u hydrostatic within 1 % of gamma_w H (measured 0.14 %), and sigma'_v = -gamma' z within
+  // 2 % of the overburden gamma_sat z below the top three layers, the dry K0 column's bound
+  // (measured 1.67 %; 3.3 % of gamma' z: the error is the SPH total stress's, which the
+  // buoyant weight halves).
+  const SaturatedColumnLevel l = run_saturated_column_level(
+      geohazard::testing_support::verify_options("saturated-column"), 1);
+  EXPECT_LT(l.pore_error, 0.01);
+  EXPECT_LT(l.stress_error, 0.02);
+  EXPECT_LT(l.max_speed, 1e-4);
+}
