@@ -80,6 +80,23 @@ def fastest(tries):
     return best
 
 
+def runs_table(rows, first="run"):
+    """Markdown lines of a table of runs: one row per run, the rate and its cost."""
+    out = ["| %s | dp [m] | particles | threads | steps | loop [s] | particle-steps/s | "
+           "cost per particle-step [ns] | other load [cores] |" % first,
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        if not rb.succeeded(r):
+            out.append("| %s | %.6g | – | %d | – | – | run failed (%s) | – | – |"
+                       % (r["run"], r["dp [m]"], r["threads"], r["termination"]))
+            continue
+        out.append("| %s | %.6g | {:,} | %d | %d | %.2f | %s | %.0f | %s |".format(r["particles"])
+                   % (r["run"], r["dp [m]"], r["threads"], r["steps"], r["wall time loop [s]"],
+                      rb.mega(r["particle-steps per second"]), r["cost per particle-step [ns]"],
+                      rb.fmt(r["other processes' CPU load [cores]"], "%.2f")))
+    return out
+
+
 def section(rows, args, started, pairs):
     out = [BEGIN, "", "## SPH soil: the Bui et al. (2008) collapse against water", ""]
     out.append("Written by `bench/run_soil_benchmarks.py` on %s; binary `%s`, git revision %s; "
@@ -100,18 +117,7 @@ def section(rows, args, started, pairs):
         "cores: figures with more than %.1f core of other load were measured on a shared "
         "machine and are slower than an idle one would give." % (args.repeat, rb.BUSY_WARNING))
     out.append("")
-    out.append("| material | dp [m] | particles | threads | steps | loop [s] | "
-               "particle-steps/s | cost per particle-step [ns] | other load [cores] |")
-    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for r in rows:
-        if not rb.succeeded(r):
-            out.append("| %s | %.6g | – | %d | – | – | run failed (%s) | – | – |"
-                       % (r["run"], r["dp [m]"], r["threads"], r["termination"]))
-            continue
-        out.append("| %s | %.6g | {:,} | %d | %d | %.2f | %s | %.0f | %s |".format(r["particles"])
-                   % (r["run"], r["dp [m]"], r["threads"], r["steps"], r["wall time loop [s]"],
-                      rb.mega(r["particle-steps per second"]), r["cost per particle-step [ns]"],
-                      rb.fmt(r["other processes' CPU load [cores]"], "%.2f")))
+    out += runs_table(rows, "material")
     out.append("")
     out.append("| particles (soil / water) | threads | soil particle-steps/s | water "
                "particle-steps/s | soil / water | target ≥ %.1f |" % TARGET_RATIO)

@@ -3,6 +3,7 @@
 #include "sph/soil.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 
@@ -109,6 +110,14 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
   m.c_p = m.law.elasticity().p_wave_speed(rho0);
   if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
   return m;
+}
+
+/// The pore pressure rule of sph.soil.pore_pressure (not none).
+SoilModule::PorePressure pore_rule(const std::string& mode) {
+  return mode == "dissipating"     ? SoilModule::PorePressure::dissipating
+         : mode == "undrained"     ? SoilModule::PorePressure::undrained
+         : mode == "consolidating" ? SoilModule::PorePressure::consolidating
+                                   : SoilModule::PorePressure::carried;
 }
 
 const char* match_name(materials::DruckerPragerMatch m) {
@@ -254,6 +263,12 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "hydraulic conductivity k of the saturated soil, Darcy's q = -k grad(h) with the "
              "piezometric head h = u / gamma_w + z (pore_pressure = consolidating); between two "
              "materials the harmonic mean");
+  s.add_text(section, "water_table", "",
+             "elevation [m] of the water table of the K0 state (initial_stress = k0, a "
+             "pore_pressure rule other than none): below it u = rho_w g (z_w - z) and the K0 "
+             "applies to the effective stress, sigma'_v = sigma_v + u with sigma_v the weight of "
+             "the (saturated) soil above; above it u = 0; empty: no water table (dry, or the "
+             "pore pressure of a particle file)");
   s.add_real(section, "pore_fluid_density", 1000, 1, 1e5, "kg/m3",
              "density rho_w of the pore water (the hydrostatic gradient rho_w g of "
              "pore_pressure = consolidating)");
@@ -354,12 +369,27 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
           pore_largest_ = std::max(pore_largest_, std::abs(u));
         }
       }
-      if (pore_largest_ > 0)
-        pore_ = mode == "dissipating" ? PorePressure::dissipating
-                : mode == "undrained"     ? PorePressure::undrained
-                : mode == "consolidating" ? PorePressure::consolidating
-                                          : PorePressure::carried;
+      if (pore_largest_ > 0) pore_ = pore_rule(mode);
     }
+  }
+  const std::string table = prm.text("sph.soil.water_table");
+  if (!table.empty()) {
+    // A saturated box source: the pore pressure of a water table, the K0 state effective.
+    char* end = nullptr;
+    water_table_ = std::strtod(table.c_str(), &end);
+    if (end == table.c_str() || *end != '\0' || !std::isfinite(water_table_))
+      throw core::InputError(file, "sph.soil.water_table",
+                             "'" + table + "' is not an elevation [m] (empty: no water table)");
+    if (initial_stress_ != InitialStress::k0)
+      throw core::InputError(file, "sph.soil.water_table",
+                             "a water table sets the pore pressure of the K0 state: it needs "
+                             "sph.soil.initial_stress = k0 (a particle file brings its own)");
+    const std::string mode = prm.text("sph.soil.pore_pressure");
+    if (mode == "none")
+      throw core::InputError(file, "sph.soil.water_table",
+                             "a water table with sph.soil.pore_pressure = none would be dropped");
+    has_water_table_ = true;
+    pore_ = pore_rule(mode);
   }
   pore_time_ = prm.real("sph.soil.pore_pressure_time");
   check_pore_pressure_keys(prm);
@@ -436,16 +466,21 @@ void SoilModule::initialize(ParticleSet& ps) {
   }
   if (initial_stress_ == InitialStress::k0) set_k0_stress(ps);
   if (initial_stress_ == InitialStress::file) read_initial_stress(ps);
+  if (has_water_table_) set_water_table(ps);
   warn_inadmissible_initial_stress(ps);
   if (pore_ != PorePressure::none) {
     // The file's stress is effective: the particles carry the total stress sigma' - u I.
-    read_pore_pressure(ps);
+    if (!has_water_table_) read_pore_pressure(ps);
     const double* u = ps.data(Field::pore_pressure);
     for (std::size_t i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) s[6 * i + c] -= u[i];
     if (trigger_) start_with_trigger_pore_pressure(ps);
     std::ostringstream m;
-    m << "sph.soil: the pore pressure of " << initial_stress_file_ << " (up to " << pore_largest_
+    m << "sph.soil: the pore pressure of "
+      << (has_water_table_ ? "the water table at z = " + (std::ostringstream() << water_table_).str() +
+                                 " m (sph.soil.water_table)"
+                           : initial_stress_file_)
+      << " (up to " << pore_largest_
       << " Pa) is "
       << (pore_ == PorePressure::carried     ? std::string("carried with the particles")
           : pore_ == PorePressure::undrained ? "undrained, changing with the volume at K_f = " +
@@ -542,8 +577,12 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
 }
 
 std::size_t SoilModule::bytes() const {
-  return has_artificial_stress_.capacity() + has_image_.capacity() +
-         (pair_record_.capacity() + volume_.capacity()) * sizeof(double);
+  return has_artificial_stress_.capacity() + has_image_.capacity() + wall_inside_.capacity() +
+         flow_offset_.capacity() * sizeof(std::size_t) +
+         (pair_record_.capacity() + volume_.capacity() + surcharge_acc_.capacity() +
+          pore_rate_.capacity() + wall_phi_.capacity() + flow_coef_.capacity() +
+          flow_diag_.capacity() + flow_const_.capacity()) *
+             sizeof(double);
 }
 
 double SoilModule::stable_time_step(const ParticleSet& ps) const {

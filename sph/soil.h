@@ -46,6 +46,7 @@ class SoilModule : public Module {
  public:
   enum class Wall { free_slip, no_slip, friction };
   enum class InitialStress { k0, zero, file };
+  enum class PorePressure { none, carried, dissipating, undrained, consolidating };
 
   /// Names and densities [kg/m3] of the materials of sph.soil, in material-index order (the
   /// particle sources are filled with them before the module is built).
@@ -106,11 +107,18 @@ class SoilModule : public Module {
   /// explicit sub-steps as the flow's own stability needs (positions fixed within the step);
   /// u and the total stress change together, the effective stress stays (soil_pore_flow.cc).
   void advance_pore_flow(ParticleSet& particles, double dt);
-  /// du/dt of the flow into pore_rate_; returns the largest diagonal rate a_ii [1/s] (the
-  /// explicit sub-step must stay below 1 / a_ii).
+  /// The flow's coefficients at the step's positions (flow_coef_, flow_diag_, flow_const_);
+  /// returns the largest diagonal rate a_ii [1/s] (a sub-step must keep dt a_ii <= 1).
   template <class K>
-  double pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours,
-                         const K& kernel);
+  double prepare_pore_flow(const ParticleSet& particles, const NeighbourList& neighbours,
+                           const K& kernel);
+  /// phi of each wall particle's image (wall_phi_); classify: also whether the image lies in
+  /// the soil (wall_inside_).
+  template <class K>
+  void wall_image_phi(const ParticleSet& particles, const NeighbourList& neighbours,
+                      const K& kernel, bool classify);
+  /// du/dt of the flow at the current u into pore_rate_, from the step's coefficients.
+  void pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours);
   /// The acceleration of the free-surface load sph.soil.surface_pressure into surcharge_acc_.
   void compute_surcharge(const ParticleSet& particles, const NeighbourList& neighbours);
   /// The drained surface's lattice calibration: the Shepard sums of the rows of a regular
@@ -134,6 +142,9 @@ class SoilModule : public Module {
   /// dp: sigma_v = -g (sum_j above m_j + m_i / 2) / dp^(dim-1), sigma_h = K0 sigma_v with the
   /// K0 of the particle's material (stacked layers of different densities, sloping surfaces).
   void set_k0_stress(ParticleSet& particles) const;
+  /// sph.soil.water_table: u = rho_w g (z_w - z) below the table, and the K0 state of
+  /// set_k0_stress made effective (sigma'_v = sigma_v + u, sigma'_h = K0 sigma'_v).
+  void set_water_table(ParticleSet& particles);
   /// Logs a warning naming the key when the initial stress lies outside the yield surface.
   void warn_inadmissible_initial_stress(const ParticleSet& particles);
 
@@ -157,10 +168,12 @@ class SoilModule : public Module {
   /// sph.soil.separation: tension and apex returns open the skeleton (Field::separation_strain),
   /// and a later compression closes the opening before the soil carries stress again.
   bool separation_ = false;
-  /// Pore pressure of the particle file, carried with the particles: Field::stress is then the
-  /// total stress and the law acts on sigma + u I (sph.soil.pore_pressure).
-  enum class PorePressure { none, carried, dissipating, undrained, consolidating };
+  /// Pore pressure of the particle file or the water table, carried with the particles:
+  /// Field::stress is then the total stress and the law acts on sigma + u I
+  /// (sph.soil.pore_pressure).
   PorePressure pore_ = PorePressure::none;
+  bool has_water_table_ = false;  ///< sph.soil.water_table set
+  double water_table_ = 0;        ///< its elevation z_w [m]
   double pore_time_ = 0;         ///< e-folding time tau of dissipating [s]
   double k_f_ = 0;               ///< pore fluid bulk modulus K_f of undrained [Pa]
   double rho_w_ = 1000;          ///< pore water density rho_w (consolidating) [kg/m3]
@@ -170,6 +183,11 @@ class SoilModule : public Module {
   std::vector<double> surcharge_acc_;  ///< its acceleration per particle [m/s2]
   std::vector<double> pore_rate_;      ///< du/dt of the flow per particle [Pa/s]
   std::vector<double> wall_phi_;  ///< phi = u - rho_w g . x of each wall particle's image [Pa]
+  std::vector<unsigned char> wall_inside_;  ///< 1: the wall particle's image lies in the soil
+  /// The flow's linear form at the step's positions: per list entry c_e [1/s] (from
+  /// flow_offset_), per particle the diagonal [1/s] and the constant part [Pa/s].
+  std::vector<std::size_t> flow_offset_;
+  std::vector<double> flow_coef_, flow_diag_, flow_const_;
   std::vector<double> drained_shepard_, drained_depth_;  ///< calibrate_drained_surface [-, m]
   double drained_interior_ = 1;  ///< the lattice interior's Shepard sum [-]
   const NeighbourList* flow_neighbours_ = nullptr;  ///< the step's list (configuration_rates)

@@ -59,6 +59,27 @@ void SoilModule::set_k0_stress(ParticleSet& ps) const {
   }
 }
 
+void SoilModule::set_water_table(ParticleSet& ps) {
+  const int dim = ps.dim(), up = dim - 1;
+  const double gamma_w = rho_w_ * std::abs(env_.gravity[up]);
+  const double* x = ps.data(Field::position);
+  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  double* s = ps.data(Field::stress);
+  double* u = ps.data(Field::pore_pressure);
+  pore_largest_ = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    u[i] = 0;
+    if (kind[i] != Kind::fluid) continue;
+    u[i] = gamma_w * std::max(0.0, water_table_ - x[dim * i + up]);
+    pore_largest_ = std::max(pore_largest_, u[i]);
+    const double sv = s[6 * i + up] + u[i];  // effective
+    const double k0 = materials_[material[i]].k0;
+    for (int c = 0; c < 3; ++c) s[6 * i + c] = k0 * sv;
+    s[6 * i + up] = sv;
+  }
+}
+
 void SoilModule::warn_inadmissible_initial_stress(const ParticleSet& ps) {
   if (initial_stress_ == InitialStress::zero) return;
   // A K0 below the active ratio (or a file state beyond the cone) is not an equilibrium the soil

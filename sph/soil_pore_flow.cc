@@ -29,9 +29,10 @@ namespace {
 constexpr double surface_share = 0.99;
 /// The smallest depth below the surface a particle is given [dp] (a lone particle at a corner).
 constexpr double smallest_depth = 0.25;
-/// The explicit flow sub-step keeps dt a_ii at most this (stable below 1, free of overshoot
-/// below 1/2).
-constexpr double flow_courant = 0.5;
+/// The explicit flow sub-step keeps dt a_ii at most this: each new u is then a weighted mean
+/// of the old ones with positive weights (no overshoot), and the step is stable (the
+/// operator's eigenvalues lie in [-2 a_max, 0]); below 1, so that the highest mode is damped.
+constexpr double flow_courant = 0.9;
 }  // namespace
 
 void SoilModule::calibrate_drained_surface() {
@@ -67,42 +68,31 @@ void SoilModule::calibrate_drained_surface() {
 }
 
 template <class K>
-double SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
-                                   const K& kernel) {
+void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, const K& kernel,
+                                bool classify) {
   constexpr int D = K::dimension;
   const std::size_t n = ps.n_active();
   const double* x = ps.data(Field::position);
   const double* m = ps.data(Field::mass);
   const double* rho = ps.data(Field::density);
   const double* u = ps.data(Field::pore_pressure);
+  const double* image = ps.data(Field::wall_image);
   const std::int32_t* kind = ps.kind();
-  const std::int32_t* material = ps.material();
-  const SoilMaterial* table = materials_.data();
-  double g2 = 0;
-  for (int d = 0; d < D; ++d) g2 += env_.gravity[d] * env_.gravity[d];
-  const double gamma_w = rho_w_ * std::sqrt(g2);
-  const double coefficient = k_f_ / (gamma_w > 0 ? gamma_w : rho_w_);
-  const double rho_w = rho_w_, eta2 = 0.01 * env_.h * env_.h, w0 = kernel.w(0.0);
   const double* gravity = env_.gravity.data();
-  const bool drained = drained_surface_;
-  const double inv_interior = 1.0 / drained_interior_;
-  const double least_depth = smallest_depth * env_.dp;
-  const std::vector<double>& shares = drained_shepard_;
-  const std::vector<double>& depths = drained_depth_;
-  pore_rate_.resize(n);
+  const double rho_w = rho_w_;
   wall_phi_.resize(n);
-  double* rate = pore_rate_.data();
+  if (classify) wall_inside_.assign(n, 0);
   double* wall_phi = wall_phi_.data();
+  unsigned char* inside = wall_inside_.data();
   // A wall particle whose mirror image lies inside the soil (a Shepard sum of at least 1/2 there)
   // lends the image's phi (over the soil within one spacing of the image, as the slip walls'
   // image velocity, or the full support if none is that close): the wall is a plane of
   // symmetry of phi, no flow through it, and the sum keeps its full support. One whose image
-  // lies outside (above the soil's surface) stands for the outside: NaN, left out as missing.
-  const double* image = ps.data(Field::wall_image);
+  // lies outside (above the soil's surface) stands for the outside and is left out as missing.
   const K narrow(0.5 * env_.dp);
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
-    wall_phi[i] = std::nan("");
+    wall_phi[i] = 0;
     if (kind[i] != Kind::wall) continue;
     double sum_n = 0, sum_w = 0, phi_n = 0, phi_w = 0, shepard = 0;
     for (const std::uint32_t* it = nl.image_begin(i); it != nl.image_end(i); ++it) {
@@ -121,44 +111,88 @@ double SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& n
       phi_w += w * phi;
       shepard += m[j] / rho[j] * w;
     }
-    if (shepard >= 0.5) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
+    if (classify) inside[i] = shepard >= 0.5;
+    if (sum_w > 0) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
   }
+}
+
+template <class K>
+double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList& nl,
+                                     const K& kernel) {
+  // The flow is linear in u at the step's positions:
+  //   du_i/dt = diag_i u_i - sum_soil c_e u_j - sum_walls c_e phi_w + const_i,
+  // with one coefficient c_e per list entry. They are set once per step, and each flow
+  // sub-step is then a sum over the lists with no kernel evaluated.
+  constexpr int D = K::dimension;
+  wall_image_phi(ps, nl, kernel, true);
+  const std::size_t n = ps.n_active();
+  const double* x = ps.data(Field::position);
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  const SoilMaterial* table = materials_.data();
+  double g2 = 0;
+  for (int d = 0; d < D; ++d) g2 += env_.gravity[d] * env_.gravity[d];
+  const double gamma_w = rho_w_ * std::sqrt(g2);
+  const double coefficient = k_f_ / (gamma_w > 0 ? gamma_w : rho_w_);
+  const double rho_w = rho_w_, eta2 = 0.01 * env_.h * env_.h, w0 = kernel.w(0.0);
+  const double* gravity = env_.gravity.data();
+  const bool drained = drained_surface_;
+  const double inv_interior = 1.0 / drained_interior_;
+  const double least_depth = smallest_depth * env_.dp;
+  const std::vector<double>& shares = drained_shepard_;
+  const std::vector<double>& depths = drained_depth_;
+  const unsigned char* inside = wall_inside_.data();
+  // Only saturated pores (u > 0) carry the flow: an unsaturated particle (u <= 0, the suction
+  // of the mapped state, or a pore that took in air) keeps its u as in the undrained rule, its
+  // conductivity taken as 0 (van Genuchten's k(S) falls by orders of magnitude past the air
+  // entry), so the phreatic surface bounds the flow.
+  const double* u = ps.data(Field::pore_pressure);
+  auto conductivity = [&](std::size_t j) { return u[j] > 0 ? table[material[j]].k_h : 0.0; };
+  flow_offset_.resize(n + 1);
+  flow_offset_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    flow_offset_[i + 1] = flow_offset_[i] + (kind[i] == Kind::fluid ? nl.size(i) : 0);
+  flow_coef_.resize(flow_offset_[n]);
+  flow_diag_.assign(n, 0.0);
+  flow_const_.assign(n, 0.0);
+  double* coef = flow_coef_.data();
   double a_max = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
   for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::fluid) {
-      rate[i] = 0;
-      continue;
-    }
+    if (kind[i] != Kind::fluid) continue;
+    const double k_i = conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
-    const double phi_i = u[i] - rho_w * gxi;
-    const double k_i = table[material[i]].k_h;
-    double sum = 0, diag = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
-    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
+    double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
+    double* c = coef + flow_offset_[i];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c) {
       const std::uint32_t j = *it;
+      *c = 0;
+      const bool wall_j = kind[j] == Kind::wall;
+      if (wall_j && !inside[j]) continue;  // beyond the surface: missing
       double dx[D], r2 = 0, gx = 0;
       for (int d = 0; d < D; ++d) {
         dx[d] = x[D * i + d] - x[D * j + d];
         r2 += dx[d] * dx[d];
         gx += gravity[d] * dx[d];
       }
-      const bool wall_j = kind[j] == Kind::wall;
-      if (wall_j && std::isnan(wall_phi[j])) continue;  // beyond the surface: missing
       const double r = std::sqrt(r2);
       const double V = m[j] / rho[j];
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
       shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
-      if (wall_j) {
-        sum += 2.0 * k_i * (phi_i - wall_phi[j]) * w;
-        diag -= 2.0 * k_i * w;
-        continue;
+      double k_ij = k_i;
+      if (!wall_j) {
+        const double k_j = conductivity(j);
+        k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
       }
-      const double k_j = table[material[j]].k_h;
-      const double k_ij = 2.0 * k_i * k_j / (k_i + k_j);
-      sum += 2.0 * k_ij * ((u[i] - u[j]) - rho_w * gx) * w;
-      diag -= 2.0 * k_ij * w;
+      *c = coefficient * 2.0 * k_ij * w;  // <= 0
+      diag += *c;
+      // phi_i - phi_j = (u_i - u_j) - rho_w g . x_ij; at a wall phi_i - phi_w with
+      // phi_i = u_i - rho_w g . x_i.
+      constant += *c * -rho_w * (wall_j ? gxi : gx);
     }
     const double share = shepard * inv_interior;
     if (drained && share < surface_share) {
@@ -182,13 +216,38 @@ double SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& n
         gs += gravity[d] * S1[d];
       }
       s1 = std::sqrt(s1);
-      sum += 2.0 * k_i * (-u[i] * s1 / depth + rho_w * gs);
-      diag += 2.0 * k_i * s1 / depth;
+      // 2 k_i (-u_i |S1| / d + rho_w g . S1)
+      diag -= coefficient * 2.0 * k_i * s1 / depth;
+      constant += coefficient * 2.0 * k_i * rho_w * gs;
     }
-    rate[i] = coefficient * sum;
-    a_max = std::max(a_max, coefficient * diag);
+    flow_diag_[i] = diag;
+    flow_const_[i] = constant;
+    a_max = std::max(a_max, -diag);
   }
   return a_max;
+}
+
+void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl) {
+  with_kernel(env_, [&](const auto& k) { wall_image_phi(ps, nl, k, false); });
+  const std::size_t n = ps.n_active();
+  const double* u = ps.data(Field::pore_pressure);
+  const std::int32_t* kind = ps.kind();
+  const double* wall_phi = wall_phi_.data();
+  const double* coef = flow_coef_.data();
+  pore_rate_.resize(n);
+  double* rate = pore_rate_.data();
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) {
+      rate[i] = 0;
+      continue;
+    }
+    double sum = flow_diag_[i] * u[i] + flow_const_[i];
+    const double* c = coef + flow_offset_[i];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c)
+      sum -= *c * (kind[*it] == Kind::wall ? wall_phi[*it] : u[*it]);
+    rate[i] = sum;
+  }
 }
 
 void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
@@ -198,15 +257,12 @@ void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
   double* s = ps.data(Field::stress);
   const std::int32_t* kind = ps.kind();
   double a_max = 0;
-  auto rates = [&] {
-    with_kernel(env_, [&](const auto& k) { a_max = pore_flow_rates(ps, *flow_neighbours_, k); });
-  };
-  rates();
+  with_kernel(env_, [&](const auto& k) { a_max = prepare_pore_flow(ps, *flow_neighbours_, k); });
   const long substeps = std::max(1L, static_cast<long>(std::ceil(dt * a_max / flow_courant)));
   const double dt_flow = dt / static_cast<double>(substeps);
-  const double* rate = pore_rate_.data();
   for (long k = 0; k < substeps; ++k) {
-    if (k > 0) rates();
+    pore_flow_rates(ps, *flow_neighbours_);
+    const double* rate = pore_rate_.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (kind[i] != Kind::fluid) continue;

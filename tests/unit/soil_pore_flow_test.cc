@@ -1,0 +1,276 @@
+// The SPH soil module's pore water (sph/soil_pore_flow.cc, sph/soil_initial_state.cc) against
+// exact properties: Brookshaw's Laplacian of the piezometric pressure, the drained free surface,
+// the flow's sub-steps, the surface load, the water table of the K0 state, and the rule that
+// only saturated pores carry the flow.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "core/hdf5_file.h"
+#include "sph/kernels.h"
+#include "sph/soil.h"
+#include "tests/unit/soil_test_support.h"
+#include "tests/unit/test_support.h"
+
+using namespace geohazard;
+using namespace geohazard::sph;
+using namespace geohazard::sph::soil_test;
+
+namespace {
+/// A soil block of n x n particles (2D, dp = 0.01 m, g = 9.81 m/s2 down) with the effective
+/// stress -1e5 Pa and the pore pressure u(x, y) of a particle file, pore_pressure =
+/// consolidating at K_f = 1e8 Pa and rho_w = 1000 kg/m3; every face of the block is free.
+struct FlowBlock {
+  Environment env;
+  std::unique_ptr<SoilModule> soil;
+  std::unique_ptr<Block> block;
+};
+
+FlowBlock flow_block(int n, const std::function<double(double, double)>& u_of,
+                     const std::map<std::string, std::string>& keys, const std::string& name) {
+  FlowBlock f;
+  f.env = environment(2);
+  f.env.gravity = {0, -9.81, 0};
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("soil_test_" + name + ".h5")).string();
+  {
+    std::vector<double> stress, u;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double si[6] = {-1e5, -1e5, -1e5, 0, 0, 0};
+        stress.insert(stress.end(), si, si + 6);
+        u.push_back(u_of((i + 0.5) * f.env.dp, (j + 0.5) * f.env.dp));
+      }
+    core::Hdf5Writer w(file);
+    w.write("stress", stress);
+    w.write("pore_pressure", u);
+    w.close();
+  }
+  f.soil = std::make_unique<SoilModule>(
+      soil_parameters(with(with(elastic, {{"sph.soil.initial_stress", "file"},
+                                          {"sph.soil.initial_stress_file", file},
+                                          {"sph.soil.pore_pressure", "consolidating"},
+                                          {"sph.soil.pore_fluid_bulk_modulus", "1e8"},
+                                          {"sph.soil.pore_fluid_density", "1000"}}),
+                           keys)),
+      f.env);
+  f.block = std::make_unique<Block>(make_block(f.env, *f.soil, n));
+  f.soil->initialize(f.block->ps);
+  std::filesystem::remove(file);
+  return f;
+}
+
+/// du/dt of the flow alone over one short step of a block at rest [Pa/s].
+std::vector<double> flow_rate(FlowBlock& f, double dt) {
+  const std::vector<double> before(f.block->ps.data(Field::pore_pressure),
+                                   f.block->ps.data(Field::pore_pressure) + f.block->ps.size());
+  f.soil->configuration_rates(f.block->ps, f.block->neighbours);
+  f.soil->update_configuration(f.block->ps, dt);
+  std::vector<double> rate(before.size());
+  for (std::size_t i = 0; i < rate.size(); ++i)
+    rate[i] = (f.block->ps.data(Field::pore_pressure)[i] - before[i]) / dt;
+  return rate;
+}
+}  // namespace
+
+TEST(Soil, ConsolidatingFlowIsBrookshawsLaplacianOfThePiezometricPressure) {
+  // phi = u - rho_w g . x = u + rho_w g y. With u hydrostatic below the block's top plus c x^2,
+  // phi = const + c x^2: inside (three layers from every face: the full support of 2h) the
+  // rate is K_f k / gamma_w 2 c lambda with the lattice sum lambda = sum_j V_j (-F_ij) x_ij^2
+  // r^2 / (r^2 + eta^2) (the continuum's 1), the hydrostatic part giving no flow; a linear phi
+  // gives none at all. The sum is symmetric, so the mean of the quadratic's x_ij terms cancels.
+  const int n = 16;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6, c = 1e6;
+  const std::map<std::string, std::string> keys = {{"sph.soil.hydraulic_conductivity", "1e-6"}};
+  FlowBlock quad = flow_block(
+      n, [&](double x, double y) { return gamma_w * (top - y) + c * (x - 0.08) * (x - 0.08); },
+      keys, "flow_quadratic");
+  const std::vector<double> rate = flow_rate(quad, 1e-7);
+  const WendlandC2<2> kernel(quad.env.h);
+  const double eta2 = 0.01 * quad.env.h * quad.env.h;
+  double lambda = 0;
+  for (int a = -4; a <= 4; ++a)
+    for (int b = -4; b <= 4; ++b) {
+      const double r2 = (a * a + b * b) * dp * dp;
+      if (r2 > 0) lambda -= dp * dp * kernel.gradient_factor(std::sqrt(r2)) * a * a * dp * dp * r2 / (r2 + eta2);
+    }
+  EXPECT_NEAR(lambda, 1.0, 0.02);
+  const double expected = K_f * k / gamma_w * 2 * c * lambda;
+  int inside = 0;
+  for (std::size_t i = 0; i < quad.block->ps.size(); ++i) {
+    if (!quad.block->interior(i, 3)) continue;
+    EXPECT_NEAR(rate[i], expected, 1e-6 * expected) << i;
+    ++inside;
+  }
+  EXPECT_EQ(inside, (n - 6) * (n - 6));
+  FlowBlock linear = flow_block(
+      n, [&](double x, double y) { return gamma_w * (top - y) + 3e5 * x; }, keys, "flow_linear");
+  const std::vector<double> none = flow_rate(linear, 1e-7);
+  for (std::size_t i = 0; i < linear.block->ps.size(); ++i)
+    if (linear.block->interior(i, 3)) {
+      EXPECT_NEAR(none[i], 0.0, 1e-6 * expected) << i;
+    }
+}
+
+TEST(Soil, ADrainedFreeSurfaceHoldsTheWaterTableAndDrainsAnExcess) {
+  // The free surface drains at u = 0: with the water table at the block's top the top row
+  // (away from the block's sides) stays hydrostatic, to round-off of the flow's scale
+  // K_f k / dp; the free sides and bottom, where u > 0, drain (du/dt < 0). An excess pore
+  // pressure drains through the top and nowhere inside.
+  const int n = 16;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6;
+  const std::map<std::string, std::string> keys = {{"sph.soil.hydraulic_conductivity", "1e-6"}};
+  const double scale = K_f * k / dp;
+  for (const double excess : {0.0, 1e4}) {
+    FlowBlock f = flow_block(
+        n, [&](double, double y) { return gamma_w * (top - y) + excess; }, keys,
+        "drained_surface");
+    const std::vector<double> rate = flow_rate(f, 1e-7);
+    const double* x = f.block->ps.data(Field::position);
+    for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+      const long col = std::lround(x[2 * i] / dp - 0.5), row = std::lround(x[2 * i + 1] / dp - 0.5);
+      const bool away_from_sides = col >= 3 && col < n - 3;
+      if (row == n - 1 && away_from_sides) {
+        if (excess == 0)
+          EXPECT_NEAR(rate[i], 0.0, 1e-9 * scale) << i;
+        else
+          EXPECT_LT(rate[i], -0.1 * scale) << i;
+      }
+      if (col == 0 || col == n - 1 || row == 0) {
+        EXPECT_LT(rate[i], 0.0) << i;
+      }
+      if (f.block->interior(i, 3)) {
+        EXPECT_NEAR(rate[i], 0.0, 1e-9 * scale) << i;
+      }
+    }
+  }
+}
+
+TEST(Soil, ConsolidatingFlowSubStepsAsItsStabilityNeedsAndStaysMonotone) {
+  // k = 1e-2 m/s at K_f = 1e8: a step of 1e-4 s is far beyond the flow's explicit limit, so the
+  // flow takes sub-steps (run.json counts them), and the drained excess stays between 0 and
+  // its initial value (no overshoot).
+  const double u0 = 1e4;
+  FlowBlock f = flow_block(
+      12, [&](double, double) { return u0; },
+      {{"sph.soil.hydraulic_conductivity", "1e-2"}}, "flow_substeps");
+  flow_rate(f, 1e-4);
+  const nlohmann::json report = f.soil->report();
+  EXPECT_GT(report["flow sub-steps per step, most"].get<double>(), 10.0);
+  const double* u = f.block->ps.data(Field::pore_pressure);
+  double lowest = 1e300, highest = -1e300;
+  for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+    lowest = std::min(lowest, u[i]);
+    highest = std::max(highest, u[i]);
+  }
+  EXPECT_GE(lowest, -1e-9 * u0);
+  EXPECT_LE(highest, u0 * (1 + 1e-12));
+  EXPECT_LT(lowest, 0.5 * u0);  // it did drain
+}
+
+TEST(Soil, ASurfacePressurePushesOnTheFreeSurfaceWithItsLoad) {
+  // sph.soil.surface_pressure q: the momentum sum of sigma + q I less that of sigma. On a free
+  // block (all faces free) the net force vanishes (a uniform pressure on a closed surface), the
+  // inside feels nothing, and the columns of the upper half away from the block's sides are
+  // pushed down by q times their width within the lattice sum of the surface layer (1 %).
+  const Environment env = environment(2);
+  const int n = 16;
+  const double q = 1e4, dp = env.dp;
+  std::vector<std::vector<double>> acc;
+  for (const char* load : {"0", "1e4"}) {
+    SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.surface_pressure", load},
+                                                   {"sph.soil.alpha_pi", "0"}})),
+                    env);
+    Block b = make_block(env, soil, n);
+    soil.initialize(b.ps);
+    soil.prepare(b.ps, b.neighbours);
+    soil.interact(b.ps, b.neighbours);
+    const double* a = b.ps.data(Field::acceleration);
+    acc.emplace_back(a, a + 2 * b.ps.size());
+    if (acc.size() == 2) {
+      const double m = soil.density() * dp * dp;
+      const double* x = b.ps.data(Field::position);
+      double net[2] = {0, 0}, upper = 0;
+      for (std::size_t i = 0; i < b.ps.size(); ++i) {
+        const double da[2] = {acc[1][2 * i] - acc[0][2 * i], acc[1][2 * i + 1] - acc[0][2 * i + 1]};
+        net[0] += m * da[0];
+        net[1] += m * da[1];
+        const long col = std::lround(x[2 * i] / dp - 0.5);
+        if (x[2 * i + 1] > 0.5 * n * dp && col >= 3 && col < n - 3) upper += m * da[1];
+        if (b.interior(i, 3)) {
+          EXPECT_NEAR(da[0], 0.0, 1e-9 * q / (soil.density() * dp));
+          EXPECT_NEAR(da[1], 0.0, 1e-9 * q / (soil.density() * dp));
+        }
+      }
+      EXPECT_NEAR(net[0], 0.0, 1e-9 * q * n * dp);
+      EXPECT_NEAR(net[1], 0.0, 1e-9 * q * n * dp);
+      EXPECT_NEAR(upper, -q * (n - 6) * dp, 0.01 * q * (n - 6) * dp);
+    }
+  }
+}
+
+TEST(Soil, AWaterTableMakesTheK0StateEffectiveBelowIt) {
+  // sph.soil.water_table z_w in a block of saturated soil (rho 2000 kg/m3, K0 0.5): u = rho_w
+  // g (z_w - z) below it and 0 above, sigma_v the total weight above, the effective stress
+  // sigma'_v = sigma_v + u and sigma'_h = K0 sigma'_v; the particles hold the total stress.
+  Environment env = environment(2);
+  env.gravity = {0, -9.81, 0};
+  const int n = 10;
+  const double dp = env.dp, top = n * dp, z_w = 0.06, g = 9.81, rho = 2000, gamma_w = 1000 * g;
+  SoilModule soil(soil_parameters(with(elastic, {{"sph.soil.initial_stress", "k0"},
+                                                 {"sph.soil.k0", "0.5"},
+                                                 {"sph.soil.density", "2000"},
+                                                 {"sph.soil.pore_pressure", "undrained"},
+                                                 {"sph.soil.pore_fluid_bulk_modulus", "1e8"},
+                                                 {"sph.soil.water_table", "0.06"}})),
+                  env);
+  Block b = make_block(env, soil, n);
+  soil.initialize(b.ps);
+  const double* x = b.ps.data(Field::position);
+  const double* s = b.ps.data(Field::stress);
+  const double* u = b.ps.data(Field::pore_pressure);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    const double z = x[2 * i + 1], sv = -rho * g * (top - z);
+    const double ui = gamma_w * std::max(0.0, z_w - z);
+    EXPECT_NEAR(u[i], ui, 1e-9 * gamma_w * top) << i;
+    EXPECT_NEAR(s[6 * i + 1], sv, 1e-9 * rho * g * top) << i;
+    EXPECT_NEAR(s[6 * i + 0], 0.5 * (sv + ui) - ui, 1e-9 * rho * g * top) << i;
+    EXPECT_NEAR(s[6 * i + 2], 0.5 * (sv + ui) - ui, 1e-9 * rho * g * top) << i;
+  }
+  // It sets the K0 state only, and a water table with no pore pressure would be dropped.
+  for (const auto& bad : std::vector<std::map<std::string, std::string>>{
+           {{"sph.soil.initial_stress", "zero"}, {"sph.soil.water_table", "0.06"}},
+           {{"sph.soil.pore_pressure", "none"}, {"sph.soil.water_table", "0.06"}},
+           {{"sph.soil.water_table", "high"}}}) {
+    const std::string m = geohazard::testing_support::input_error_message(
+        [&] { SoilModule(soil_parameters(with(with(elastic, {{"sph.soil.initial_stress", "k0"}}), bad)), env); });
+    EXPECT_NE(m.find("sph.soil.water_table"), std::string::npos) << m;
+  }
+}
+
+TEST(Soil, OnlySaturatedPoresCarryTheFlow) {
+  // Suction above (u = -5 kPa for y > 0.08 m), a hydrostatic u with an excess of 10 kPa below:
+  // the unsaturated particles keep their u to the last bit, and no water crosses the phreatic
+  // surface (the saturated particles next to it lose none to it: a closed face).
+  const int n = 16;
+  const double split = 0.08, gamma_w = 1000 * 9.81;
+  FlowBlock f = flow_block(
+      n, [&](double, double y) { return y > split ? -5e3 : 1e4 + gamma_w * (split - y); },
+      {{"sph.soil.hydraulic_conductivity", "1e-6"}}, "flow_unsaturated");
+  const std::vector<double> rate = flow_rate(f, 1e-7);
+  const double* x = f.block->ps.data(Field::position);
+  for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+    const long col = std::lround(x[2 * i] / 0.01 - 0.5);
+    if (x[2 * i + 1] > split) {
+      EXPECT_EQ(rate[i], 0.0) << i;
+    } else if (col >= 3 && col < n - 3 && x[2 * i + 1] > 0.03) {
+      // Saturated, inside in x and away from the bottom: phi uniform, a closed top, no flow.
+      EXPECT_NEAR(rate[i], 0.0, 1e-9 * 1e8 * 1e-6 / 0.01) << i;
+    }
+  }
+}

@@ -1,0 +1,88 @@
+#pragma once
+// Helpers of the SPH soil module's unit tests (soil_test.cc, soil_pore_flow_test.cc): scene keys
+// at their defaults, a 2D/3D environment, a block of soil particles on the lattice.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "core/parameters.h"
+#include "sph/cell_grid.h"
+#include "sph/neighbour_list.h"
+#include "sph/soil.h"
+
+namespace geohazard::sph::soil_test {
+
+/// Every sph.soil.* key at its schema default, then the given values.
+inline core::Parameters soil_parameters(const std::map<std::string, std::string>& values) {
+  core::ParameterSchema schema;
+  SoilModule::declare_parameters(schema);
+  std::map<std::string, std::string> v;
+  for (const auto& e : schema.entries()) v[e.path()] = e.default_value;
+  for (const auto& [key, value] : values) {
+    EXPECT_NE(schema.find(key), nullptr) << key;
+    v[key] = value;
+  }
+  return core::Parameters("soil_test", v);
+}
+
+inline Environment environment(int dim, KernelType kernel = KernelType::wendland_c2, double dp = 0.01) {
+  Environment env;
+  env.dim = dim;
+  env.kernel = kernel;
+  env.dp = dp;
+  env.h = 1.414 * dp;
+  env.gravity = {0, 0, 0};
+  return env;
+}
+
+/// An n^dim block of soil particles on the lattice x = (i + 1/2) dp.
+struct Block {
+  Environment env;
+  ParticleSet ps;
+  CellGrid grid;
+  NeighbourList neighbours;
+  int n;
+  bool interior(std::size_t i, int layers) const {
+    for (int d = 0; d < env.dim; ++d) {
+      const long k = std::lround(ps.data(Field::position)[env.dim * i + d] / env.dp - 0.5);
+      if (k < layers || k >= n - layers) return false;
+    }
+    return true;
+  }
+  void search() {
+    grid.sort(ps);
+    neighbours.build(ps, grid, 2.0 * env.h);
+  }
+};
+
+inline Block make_block(const Environment& env, const SoilModule& soil, int n) {
+  Block b{env, ParticleSet(env.dim), CellGrid(), NeighbourList(), n};
+  for (Field f : soil.fields()) b.ps.require(f);
+  const double mass = soil.density() * std::pow(env.dp, env.dim);
+  for (int k = 0; k < (env.dim == 3 ? n : 1); ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x[3] = {(i + 0.5) * env.dp, (j + 0.5) * env.dp, (k + 0.5) * env.dp};
+        b.ps.add(x, Kind::fluid, 0, mass, soil.density());
+      }
+  std::array<double, 3> lower{{-1, -1, -1}}, upper{{1, 1, 1}};
+  b.grid.setup(env.dim, lower, upper, 2.0 * env.h);
+  b.search();
+  return b;
+}
+
+inline const std::map<std::string, std::string> elastic = {{"sph.soil.model", "elastic"},
+                                                    {"sph.soil.initial_stress", "zero"},
+                                                    {"sph.soil.artificial_stress", "false"}};
+
+inline std::map<std::string, std::string> with(std::map<std::string, std::string> base,
+                                        const std::map<std::string, std::string>& more) {
+  for (const auto& [k, v] : more) base[k] = v;
+  return base;
+}
+
+}  // namespace geohazard::sph::soil_test
