@@ -117,8 +117,10 @@ class SoilModule : public Module {
   template <class K>
   void wall_image_phi(const ParticleSet& particles, const NeighbourList& neighbours,
                       const K& kernel, bool classify);
-  /// du/dt of the flow at the current u into pore_rate_, from the step's coefficients.
-  void pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours);
+  /// du/dt of the flow at the current u into pore_rate_, from the step's coefficients;
+  /// walls_current: wall_phi_ already holds the walls' phi of this u.
+  void pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours,
+                       bool walls_current);
   /// The acceleration of the free-surface load sph.soil.surface_pressure into surcharge_acc_.
   void compute_surcharge(const ParticleSet& particles, const NeighbourList& neighbours);
   /// The drained surface's lattice calibration: the Shepard sums of the rows of a regular

@@ -227,8 +227,9 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   return a_max;
 }
 
-void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl) {
-  with_kernel(env_, [&](const auto& k) { wall_image_phi(ps, nl, k, false); });
+void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
+                                 bool walls_current) {
+  if (!walls_current) with_kernel(env_, [&](const auto& k) { wall_image_phi(ps, nl, k, false); });
   const std::size_t n = ps.n_active();
   const double* u = ps.data(Field::pore_pressure);
   const std::int32_t* kind = ps.kind();
@@ -261,7 +262,7 @@ void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
   const long substeps = std::max(1L, static_cast<long>(std::ceil(dt * a_max / flow_courant)));
   const double dt_flow = dt / static_cast<double>(substeps);
   for (long k = 0; k < substeps; ++k) {
-    pore_flow_rates(ps, *flow_neighbours_);
+    pore_flow_rates(ps, *flow_neighbours_, k == 0);  // the first: prepare set the walls' phi
     const double* rate = pore_rate_.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
