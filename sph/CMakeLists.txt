@@ -17,6 +17,7 @@ add_library(geohazard_sph
   sph_stage.cc
   runout.cc
   stability.cc
+  wall_guard.cc
   water.cc
 )
 geohazard_target_options(geohazard_sph)

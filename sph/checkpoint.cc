@@ -39,6 +39,7 @@ void write_checkpoint(const std::string& path,
   out.attribute("next_summary", loop.next_summary);
   out.attribute("next_probe", loop.next_probe);
   out.attribute("n_removed", loop.n_removed);
+  out.attribute("n_put_back", loop.n_put_back);
   for (const auto& [prefix, set] : bodies) {
     if (!prefix.empty()) {
       out.attribute(dataset(prefix, "n_particles"), static_cast<std::int64_t>(set->size()));
@@ -108,6 +109,8 @@ LoopState read_checkpoint(const std::string& path,
   loop.next_summary = in.real_attribute("next_summary");
   loop.next_probe = in.real_attribute("next_probe");
   loop.n_removed = in.int_attribute("n_removed");
+  // Checkpoints written before the wall guard hold no count.
+  loop.n_put_back = in.has_attribute("n_put_back") ? in.int_attribute("n_put_back") : 0;
   return loop;
 }
 

@@ -22,6 +22,7 @@ struct LoopState {
   double next_summary = 0;    ///< time of the next summary row [s]
   double next_probe = 0;      ///< time of the next probe row [s]
   std::int64_t n_removed = 0; ///< particles removed for leaving the domain
+  std::int64_t n_put_back = 0; ///< particles put back on a wall surface (sph/wall_guard.h)
 };
 
 /// Writes the particle sets of a scene's bodies, each as datasets named prefix + "." + field

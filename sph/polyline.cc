@@ -97,12 +97,16 @@ Polyline make_polyline(const std::vector<double>& c) {
   return line;
 }
 
-ClosestPoint closest_point(const Polyline& line, const Point2& x) {
-  const std::size_t ns = line.n_segments(), nv = line.points.size();
+namespace {
+/// The closest point of the line to x over the segments for_each_segment visits (it calls its
+/// argument with each segment index); the vertex rule takes the neighbours from the line.
+template <class Segments>
+ClosestPoint closest_over(const Polyline& line, const Point2& x, Segments&& for_each_segment) {
+  const std::size_t nv = line.points.size();
   double best = 1e300;
   std::size_t best_s = 0;
   double best_t = 0;
-  for (std::size_t s = 0; s < ns; ++s) {
+  for_each_segment([&](std::size_t s) {
     const Point2 a = line.start(s), ab = line.end(s) - a;
     const double t = std::clamp(dot(x - a, ab) / dot(ab, ab), 0.0, 1.0);
     const Point2 q = a + t * ab;
@@ -112,7 +116,7 @@ ClosestPoint closest_point(const Polyline& line, const Point2& x) {
       best_s = s;
       best_t = t;
     }
-  }
+  });
   ClosestPoint c;
   const Point2 a = line.start(best_s), ab = line.end(best_s) - a;
   c.p = a + best_t * ab;
@@ -138,6 +142,20 @@ ClosestPoint closest_point(const Polyline& line, const Point2& x) {
   const double side = dot(x - c.p, c.normal);
   c.signed_distance = side < 0 ? -c.distance : c.distance;
   return c;
+}
+}  // namespace
+
+ClosestPoint closest_point(const Polyline& line, const Point2& x) {
+  return closest_over(line, x, [&](auto&& visit) {
+    for (std::size_t s = 0; s < line.n_segments(); ++s) visit(s);
+  });
+}
+
+ClosestPoint closest_point(const Polyline& line, const Point2& x, const std::uint32_t* segments,
+                           std::size_t count) {
+  return closest_over(line, x, [&](auto&& visit) {
+    for (std::size_t k = 0; k < count; ++k) visit(segments[k]);
+  });
 }
 
 bool inside(const Polyline& polygon, const Point2& x) {

@@ -6,6 +6,8 @@
 /// holds the fluid inside).
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,10 @@ struct ClosestPoint {
                             ///< direction of its segments) [-]
 };
 ClosestPoint closest_point(const Polyline& line, const Point2& x);
+/// The same over the given segments only (indices into the line; at least one): exact when
+/// they hold every segment within the distance of x to the line.
+ClosestPoint closest_point(const Polyline& line, const Point2& x, const std::uint32_t* segments,
+                           std::size_t count);
 
 /// True when x lies inside the closed polygon. A point on an edge shared by two polygons (the
 /// same two vertices in both) is inside exactly one of them: the edge predicate is evaluated

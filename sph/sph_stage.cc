@@ -179,6 +179,7 @@ SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {
 
   for (auto& b : bodies_)
     b.grid.setup(env_.dim, geometry_.domain.lower, geometry_.domain.upper, support);
+  wall_guard_ = std::make_unique<WallGuard>(geometry_, env_.dp);
 }
 
 SphStage::~SphStage() = default;
@@ -315,15 +316,13 @@ void SphStage::advance(double dt) {
   }
   double t = omp_get_wtime();
   phase_seconds_[0] += t - t_start;
+  std::size_t put_back = 0;
+  for (auto& b : bodies_) put_back += wall_guard_->apply(b.particles);
+  loop_.n_put_back += static_cast<std::int64_t>(put_back);
+  put_backs_.add(put_back, loop_.step + 1, loop_.time + dt);
   const std::size_t removed = sort_and_search();
-  if (removed > 0) {
-    loop_.n_removed += static_cast<std::int64_t>(removed);
-    if (removed_pending_ == 0) {
-      removed_first_step_ = loop_.step + 1;
-      removed_first_time_ = loop_.time + dt;
-    }
-    removed_pending_ += static_cast<std::int64_t>(removed);
-  }
+  loop_.n_removed += static_cast<std::int64_t>(removed);
+  removals_.add(removed, loop_.step + 1, loop_.time + dt);
   t = omp_get_wtime();
   for (auto& b : bodies_) b.module->configuration_rates(b.particles, b.neighbours);
   for (auto& q : pairs_)
@@ -352,7 +351,7 @@ void SphStage::watch(long step) {
   if (message.empty()) return;
   try {
     write_checkpoint_file();
-    report_removals();
+    report_events();
     write_visual();
     summary_.flush();
     probes_->flush();
@@ -534,16 +533,23 @@ void SphStage::write_checkpoint_file() {
   output_seconds_ += seconds_since(t0);
 }
 
-void SphStage::report_removals() {
-  if (removed_pending_ == 0) return;
-  std::ostringstream m;
-  m << "steps " << removed_first_step_ << "-" << loop_.step << ", t = " << removed_first_time_
-    << "-" << loop_.time << " s: " << removed_pending_
-    << " particle(s) left the domain box and were removed (" << loop_.n_removed
-    << " in all); the domain is the tank plus geometry.open_margin past its open faces";
-  core::Log::warning(m.str());
-  warnings_.push_back(m.str());
-  removed_pending_ = 0;
+void SphStage::report_events() {
+  auto report = [&](EventTally& tally, const std::string& what, std::int64_t total,
+                    const std::string& why) {
+    if (tally.pending == 0) return;
+    std::ostringstream m;
+    m << "steps " << tally.first_step << "-" << loop_.step << ", t = " << tally.first_time << "-"
+      << loop_.time << " s: " << tally.pending << " particle(s) " << what << " (" << total
+      << " in all); " << why;
+    core::Log::warning(m.str());
+    warnings_.push_back(m.str());
+    tally.pending = 0;
+  };
+  report(removals_, "left the domain box and were removed", loop_.n_removed,
+         "the domain is the tank plus geometry.open_margin past its open faces");
+  report(put_backs_, "crossed a wall surface and were put back on it", loop_.n_put_back,
+         "a particle whose pressure no longer holds it off the wall (squeezed between a body "
+         "and the wall, or in tension) would otherwise pass through the wall band");
 }
 
 void SphStage::write_outputs(bool force) {
@@ -564,7 +570,7 @@ void SphStage::write_outputs(bool force) {
     if (probe_interval_ == 0) loop_.next_probe = loop_.time;
   }
   if (loop_.time + eps >= loop_.next_visual || force) {
-    report_removals();
+    report_events();
     write_visual();
     while (loop_.next_visual <= loop_.time + eps)
       loop_.next_visual += visual_interval_ > 0 ? visual_interval_ : 1e300;
@@ -712,6 +718,7 @@ nlohmann::json SphStage::report() const {
           {"time integration", "velocity Verlet, density drifted with the positions: one continuity and one momentum pass per step"},
           {"threads used", threads_used_},
           {"particles removed", loop_.n_removed},
+          {"particles put back on a wall surface", loop_.n_put_back},
           {"loop phases [s]",
            {{"integration", phase_seconds_[0]},
             {"cell sort", phase_seconds_[1]},

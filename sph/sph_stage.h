@@ -18,6 +18,7 @@
 #include "sph/module.h"
 #include "sph/neighbour_list.h"
 #include "sph/particles.h"
+#include "sph/wall_guard.h"
 
 namespace geohazard::sph {
 
@@ -97,9 +98,10 @@ class SphStage {
   void advance(double dt);
   void watch(long step);
   void write_outputs(bool force);
-  /// One warning for the particles removed since the last visual file, with the running total
-  /// (a flood of one line per step is what a user cannot read).
-  void report_removals();
+  /// One warning each for the particles removed and those put back on a wall surface since
+  /// the last visual file, with the running totals (a flood of one line per step is what a
+  /// user cannot read).
+  void report_events();
   void write_visual();
   void write_visual_body(std::size_t k);
   void write_summary_row();
@@ -175,9 +177,22 @@ class SphStage {
   double phase_seconds_[5] = {0, 0, 0, 0, 0};  ///< integration, sort, lists, config., forces [s]
   double last_checkpoint_wall_ = 0;
   nlohmann::json warnings_ = nlohmann::json::array();
-  std::int64_t removed_pending_ = 0;  ///< removed since the last report_removals()
-  long removed_first_step_ = 0;       ///< first step of those removals
-  double removed_first_time_ = 0;     ///< its time [s]
+  /// Events of the loop counted between two reports (report_events), one warning each.
+  struct EventTally {
+    std::int64_t pending = 0;  ///< since the last report
+    long first_step = 0;       ///< first step of those
+    double first_time = 0;     ///< its time [s]
+    void add(std::size_t n, long step, double time) {
+      if (n == 0) return;
+      if (pending == 0) {
+        first_step = step;
+        first_time = time;
+      }
+      pending += static_cast<std::int64_t>(n);
+    }
+  };
+  EventTally removals_, put_backs_;
+  std::unique_ptr<WallGuard> wall_guard_;
 
   std::vector<double> observe_times_;  ///< [s]
   Observer observer_;

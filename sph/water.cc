@@ -31,6 +31,12 @@ void WaterModule::declare_parameters(core::ParameterSchema& s) {
   s.add_real(section, "tait_exponent", 7, 1, 20, "-", "exponent gamma of the Tait equation");
   s.add_real(section, "background_pressure", 0, -1e9, 1e9, "Pa",
              "pressure p_0 added to the Tait pressure");
+  s.add_real(section, "cavitation_pressure", -1e5, -1e12, 0, "Pa",
+             "lowest pressure the water holds, in the gauge of the pressure (the atmosphere at "
+             "0): the Tait pressure is cut off there, as water cavitates near -99 kPa gauge at "
+             "20 C. It bounds the tension that draws a water particle caught under a soil body "
+             "into the wall, or a splash droplet onto it (docs/design.md, \"The wall surface as "
+             "a constraint\"); -1e12 for none");
   s.add_real(section, "alpha_pi", 0.02, 0, 10, "-",
              "artificial viscosity coefficient alpha_pi (Monaghan 1992)");
   s.add_real(section, "beta_pi", 0, 0, 10, "-", "artificial viscosity coefficient beta_pi");
@@ -55,6 +61,7 @@ WaterModule::WaterModule(const core::Parameters& prm, const Environment& env) : 
     c0_ = prm.real("sph.water.sound_speed_factor") * std::sqrt(std::max(g, 1e-12) * env.reference_depth);
   B_ = c0_ * c0_ * rho0_ / gamma_;
   p0_ = prm.real("sph.water.background_pressure");
+  p_cavitation_ = prm.real("sph.water.cavitation_pressure");
   alpha_pi_ = prm.real("sph.water.alpha_pi");
   beta_pi_ = prm.real("sph.water.beta_pi");
   nu_ = prm.real("sph.water.viscosity");
@@ -71,7 +78,9 @@ std::vector<Field> WaterModule::fields() const {
   return f;
 }
 
-double WaterModule::pressure(double rho) const { return B_ * (tait_power(rho / rho0_, gamma_) - 1.0) + p0_; }
+double WaterModule::pressure(double rho) const {
+  return std::max(B_ * (tait_power(rho / rho0_, gamma_) - 1.0) + p0_, p_cavitation_);
+}
 
 double WaterModule::density(double p) const {
   const double x = std::max((p - p0_) / B_ + 1.0, 1e-6);
@@ -362,6 +371,7 @@ nlohmann::json WaterModule::report() const {
           {"sound_speed [m/s]", c0_},
           {"tait_exponent", gamma_},
           {"tait_stiffness [Pa]", B_},
+          {"cavitation_pressure [Pa]", p_cavitation_},
           {"alpha_pi", alpha_pi_},
           {"beta_pi", beta_pi_},
           {"viscosity [m2/s]", nu_},

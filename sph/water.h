@@ -38,7 +38,7 @@ class WaterModule : public Module {
   double beta_pi() const { return beta_pi_; }
   /// Laminar kinematic viscosity nu [m2/s].
   double viscosity() const { return nu_; }
-  /// Tait pressure [Pa] of density rho [kg/m3].
+  /// Tait pressure [Pa] of density rho [kg/m3], cut off at the cavitation pressure.
   double pressure(double rho) const;
   /// Density [kg/m3] of pressure p [Pa] (inverse Tait).
   double density(double p) const;
@@ -58,6 +58,7 @@ class WaterModule : public Module {
   double gamma_;         ///< Tait exponent [-]
   double B_;             ///< Tait stiffness [Pa]
   double p0_;            ///< background pressure [Pa]
+  double p_cavitation_;  ///< sph.water.cavitation_pressure: the Tait pressure's floor [Pa]
   double alpha_pi_;      ///< artificial viscosity alpha_pi [-]
   double beta_pi_;       ///< artificial viscosity beta_pi [-]
   double nu_;            ///< laminar kinematic viscosity [m2/s]

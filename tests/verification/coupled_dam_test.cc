@@ -77,4 +77,34 @@ TEST(CoupledEarthDam, TheLiquefiedUpstreamShellSlidesIntoTheReservoirAndStops) {
   const auto& water = scene.sph_stage()->particles(1);
   for (std::size_t i = 0; i < water.n_active(); ++i) n_water += water.kind()[i] == sph::Kind::fluid;
   EXPECT_EQ(n_water, 1600u);  // the reservoir: (160 + 240) / 2 x 32 m2 at dp = 2 m
+
+  // Past its stop, the reservoir's waves push the weak shell on, and water caught under the
+  // slide's front is pressed against the bed. The walls' pressure alone let it through the
+  // bed from t = 31 s, and the run blew up (a water particle 5 m below the bed faster than
+  // the sound speed). With the wall guard (sph/wall_guard.h) the sph stage, rerun from the
+  // coupling's saved state to 40 s, finishes: no water particle deeper than dp/4 in the bed,
+  // nothing lost, and no particle faster than the free fall from the crest, sqrt(2 g 43 m).
+  Scene again(options.scenes_dir + "/earth-dam.prm",
+              {"sph.end_time=40", "sph.stop_kinetic_fraction=0", "output.visual_interval=10"});
+  RunOptions rerun;
+  rerun.output_dir = run.output_dir;
+  rerun.from = "sph";
+  rerun.threads = options.threads;
+  rerun.progress = false;
+  rerun.plots = false;
+  ASSERT_EQ(again.run(rerun), 0);
+  std::ifstream in_again(run.output_dir + "/run.json");
+  const nlohmann::json longer = nlohmann::json::parse(in_again)["stages"]["sph"];
+  EXPECT_EQ(longer["status"].get<std::string>(), "end_time");
+  EXPECT_EQ(longer["report"]["particles removed"].get<long>(), 0);
+  EXPECT_GT(longer["report"]["particles put back on a wall surface"].get<long>(), 0);
+  const auto& reservoir = again.sph_stage()->particles(1);
+  double lowest = 1e300;
+  for (std::size_t i = 0; i < reservoir.n_active(); ++i)
+    if (reservoir.kind()[i] == sph::Kind::fluid)
+      lowest = std::min(lowest, reservoir.data(sph::Field::position)[2 * i + 1]);
+  EXPECT_GE(lowest, -0.25 * 2.0 * (1 + 1e-9));
+  double fastest = 0;
+  for (const auto& row : again.sph_stage()->summary().rows()) fastest = std::max(fastest, row[5]);
+  EXPECT_LT(fastest, std::sqrt(2 * g * 43));
 }
