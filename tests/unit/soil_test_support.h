@@ -13,6 +13,7 @@
 #include "sph/cell_grid.h"
 #include "sph/neighbour_list.h"
 #include "sph/soil.h"
+#include "tests/unit/lattice_block.h"
 
 namespace geohazard::sph::soil_test {
 
@@ -39,40 +40,13 @@ inline Environment environment(int dim, KernelType kernel = KernelType::wendland
   return env;
 }
 
-/// An n^dim block of soil particles on the lattice x = (i + 1/2) dp.
-struct Block {
-  Environment env;
-  ParticleSet ps;
-  CellGrid grid;
-  NeighbourList neighbours;
-  int n;
-  bool interior(std::size_t i, int layers) const {
-    for (int d = 0; d < env.dim; ++d) {
-      const long k = std::lround(ps.data(Field::position)[env.dim * i + d] / env.dp - 0.5);
-      if (k < layers || k >= n - layers) return false;
-    }
-    return true;
-  }
-  void search() {
-    grid.sort(ps);
-    neighbours.build(ps, grid, 2.0 * env.h);
-  }
-};
+/// An n^dim block of soil particles on the lattice x = (i + 1/2) dp, in a grid over [-1, 1] m.
+using Block = fixtures::LatticeBlock;
 
 inline Block make_block(const Environment& env, const SoilModule& soil, int n) {
-  Block b{env, ParticleSet(env.dim), CellGrid(), NeighbourList(), n};
-  for (Field f : soil.fields()) b.ps.require(f);
-  const double mass = soil.density() * std::pow(env.dp, env.dim);
-  for (int k = 0; k < (env.dim == 3 ? n : 1); ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double x[3] = {(i + 0.5) * env.dp, (j + 0.5) * env.dp, (k + 0.5) * env.dp};
-        b.ps.add(x, Kind::fluid, 0, mass, soil.density());
-      }
-  std::array<double, 3> lower{{-1, -1, -1}}, upper{{1, 1, 1}};
-  b.grid.setup(env.dim, lower, upper, 2.0 * env.h);
-  b.search();
-  return b;
+  return fixtures::make_lattice_block(env, soil.fields(), n,
+                                     soil.density() * std::pow(env.dp, env.dim), soil.density(),
+                                     {{-1, -1, -1}}, {{1, 1, 1}});
 }
 
 inline const std::map<std::string, std::string> elastic = {{"sph.soil.model", "elastic"},

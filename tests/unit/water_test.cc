@@ -16,6 +16,7 @@
 #include "sph/cell_grid.h"
 #include "sph/geometry.h"
 #include "sph/neighbour_list.h"
+#include "tests/unit/lattice_block.h"
 
 using namespace geohazard;
 using namespace geohazard::sph;
@@ -106,38 +107,14 @@ double gradient_scale(const Environment& env) {
 
 /// A block of n^dim fluid particles on the lattice x = (i + 1/2) dp at density rho, sorted into a
 /// grid whose box is the block.
-struct Lattice {
-  Environment env;
-  ParticleSet ps;
-  CellGrid grid;
-  NeighbourList neighbours;
-  int n;
-  /// Particles at least `layers` lattice rows from every face see a full kernel support.
-  bool interior(std::size_t i, int layers) const {
-    for (int d = 0; d < env.dim; ++d) {
-      const long k = std::lround(ps.data(Field::position)[env.dim * i + d] / env.dp - 0.5);
-      if (k < layers || k >= n - layers) return false;
-    }
-    return true;
-  }
-};
+using Lattice = fixtures::LatticeBlock;
 
 Lattice make_lattice(const Environment& env, const WaterModule& water, int n, double rho) {
-  Lattice l{env, ParticleSet(env.dim), CellGrid(), NeighbourList(), n};
-  for (Field f : water.fields()) l.ps.require(f);
-  const double mass = water.rest_density() * std::pow(env.dp, env.dim);
-  for (int k = 0; k < (env.dim == 3 ? n : 1); ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double x[3] = {(i + 0.5) * env.dp, (j + 0.5) * env.dp, (k + 0.5) * env.dp};
-        l.ps.add(x, Kind::fluid, 0, mass, rho);
-      }
   std::array<double, 3> upper{{0, 0, 0}};
   for (int d = 0; d < env.dim; ++d) upper[d] = n * env.dp;
-  l.grid.setup(env.dim, {{0, 0, 0}}, upper, 2.0 * env.h);
-  l.grid.sort(l.ps);
-  l.neighbours.build(l.ps, l.grid, 2.0 * env.h);
-  return l;
+  return fixtures::make_lattice_block(env, water.fields(), n,
+                                     water.rest_density() * std::pow(env.dp, env.dim), rho,
+                                     {{0, 0, 0}}, upper);
 }
 
 /// Lattice rows within the kernel support (offsets k with k dp < 2h): a particle at least this
