@@ -9,6 +9,7 @@
 
 #include "sph/pair_simd.h"
 #include "sph/soil.h"
+#include "sph/wall_image.h"
 
 namespace geohazard::sph {
 
@@ -77,21 +78,14 @@ void SoilModule::wall_image_velocities(ParticleSet& ps, const NeighbourList& nl,
     has[i] = 0;
     if (kind[i] != Kind::wall) continue;
     double sum_n = 0, sum_w = 0, vn[D] = {}, vf[D] = {};
-    for (const std::uint32_t* it = nl.image_begin(i); it != nl.image_end(i); ++it) {
-      const std::uint32_t j = *it;
-      double r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        const double dx = image[D * i + d] - x[D * j + d];
-        r2 += dx * dx;
-      }
-      const double r = std::sqrt(r2), wn = narrow.w(r), w = kernel.w(r);
+    for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double wn, double w) {
       sum_n += wn;
       sum_w += w;
       for (int d = 0; d < D; ++d) {
         vn[d] += wn * v[D * j + d];
         vf[d] += w * v[D * j + d];
       }
-    }
+    });
     const double total = sum_n > 0 ? sum_n : sum_w;
     const double* sum_v = sum_n > 0 ? vn : vf;
     for (int d = 0; d < D; ++d) {

@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "sph/soil.h"
+#include "sph/wall_image.h"
 
 namespace geohazard::sph {
 
@@ -95,22 +96,16 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
     wall_phi[i] = 0;
     if (kind[i] != Kind::wall) continue;
     double sum_n = 0, sum_w = 0, phi_n = 0, phi_w = 0, shepard = 0;
-    for (const std::uint32_t* it = nl.image_begin(i); it != nl.image_end(i); ++it) {
-      const std::uint32_t j = *it;
-      double r2 = 0, gx = 0;
-      for (int d = 0; d < D; ++d) {
-        const double dx = image[D * i + d] - x[D * j + d];
-        r2 += dx * dx;
-        gx += gravity[d] * x[D * j + d];
-      }
-      const double r = std::sqrt(r2), wn = narrow.w(r), w = kernel.w(r);
+    for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double wn, double w) {
+      double gx = 0;
+      for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * j + d];
       const double phi = u[j] - rho_w * gx;
       sum_n += wn;
       sum_w += w;
       phi_n += wn * phi;
       phi_w += w * phi;
       shepard += m[j] / rho[j] * w;
-    }
+    });
     if (classify) inside[i] = shepard >= 0.5;
     if (sum_w > 0) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
   }
