@@ -1,11 +1,17 @@
 #pragma once
-// A block of n^dim moving particles on the lattice x = (i + 1/2) dp, sorted into a cell grid
-// with its neighbour lists: the test fixture of the SPH modules' unit tests (water_test.cc,
-// soil_test_support.h).
+// Fixtures of the SPH modules' unit tests (water_test.cc, soil_test_support.h): a module's keys
+// at their defaults, and a block of n^dim moving particles on the lattice x = (i + 1/2) dp,
+// sorted into a cell grid with its neighbour lists.
+
+#include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <map>
+#include <string>
 #include <vector>
+
+#include "core/parameters.h"
 
 #include "sph/cell_grid.h"
 #include "sph/module.h"
@@ -13,6 +19,22 @@
 #include "sph/particles.h"
 
 namespace geohazard::sph::fixtures {
+
+/// Every key that Module declares at its schema default, then the given values (each must be
+/// one of its keys).
+template <class Module>
+core::Parameters module_parameters(const std::map<std::string, std::string>& values,
+                                   const std::string& source) {
+  core::ParameterSchema schema;
+  Module::declare_parameters(schema);
+  std::map<std::string, std::string> v;
+  for (const auto& e : schema.entries()) v[e.path()] = e.default_value;
+  for (const auto& [key, value] : values) {
+    EXPECT_NE(schema.find(key), nullptr) << key;
+    v[key] = value;
+  }
+  return core::Parameters(source, v);
+}
 
 struct LatticeBlock {
   Environment env;

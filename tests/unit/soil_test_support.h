@@ -19,15 +19,7 @@ namespace geohazard::sph::soil_test {
 
 /// Every sph.soil.* key at its schema default, then the given values.
 inline core::Parameters soil_parameters(const std::map<std::string, std::string>& values) {
-  core::ParameterSchema schema;
-  SoilModule::declare_parameters(schema);
-  std::map<std::string, std::string> v;
-  for (const auto& e : schema.entries()) v[e.path()] = e.default_value;
-  for (const auto& [key, value] : values) {
-    EXPECT_NE(schema.find(key), nullptr) << key;
-    v[key] = value;
-  }
-  return core::Parameters("soil_test", v);
+  return fixtures::module_parameters<SoilModule>(values, "soil_test");
 }
 
 inline Environment environment(int dim, KernelType kernel = KernelType::wendland_c2, double dp = 0.01) {

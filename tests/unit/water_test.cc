@@ -25,15 +25,7 @@ namespace {
 
 /// Every sph.water.* key at its schema default, then the given values.
 core::Parameters water_parameters(const std::map<std::string, std::string>& values) {
-  core::ParameterSchema schema;
-  WaterModule::declare_parameters(schema);
-  std::map<std::string, std::string> v;
-  for (const auto& e : schema.entries()) v[e.path()] = e.default_value;
-  for (const auto& [key, value] : values) {
-    EXPECT_NE(schema.find(key), nullptr) << key;
-    v[key] = value;
-  }
-  return core::Parameters("water_test", v);
+  return fixtures::module_parameters<WaterModule>(values, "water_test");
 }
 
 Environment environment(int dim, KernelType kernel, double dp = 0.01, double h_over_dp = 1.414) {
