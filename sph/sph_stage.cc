@@ -314,12 +314,12 @@ void SphStage::advance(double dt) {
       if (kind[i] == Kind::fluid)
         for (int d = 0; d < dim; ++d) x[dim * i + d] += dt * v[dim * i + d];
   }
-  double t = omp_get_wtime();
-  phase_seconds_[0] += t - t_start;
   std::size_t put_back = 0;
   for (auto& b : bodies_) put_back += wall_guard_->apply(b.particles);
   loop_.n_put_back += static_cast<std::int64_t>(put_back);
   put_backs_.add(put_back, loop_.step + 1, loop_.time + dt);
+  double t = omp_get_wtime();
+  phase_seconds_[0] += t - t_start;
   const std::size_t removed = sort_and_search();
   loop_.n_removed += static_cast<std::int64_t>(removed);
   removals_.add(removed, loop_.step + 1, loop_.time + dt);
@@ -547,7 +547,8 @@ void SphStage::report_events() {
   };
   report(removals_, "left the domain box and were removed", loop_.n_removed,
          "the domain is the tank plus geometry.open_margin past its open faces");
-  report(put_backs_, "crossed a wall surface and were put back on it", loop_.n_put_back,
+  report(put_backs_, "went more than dp/4 behind a wall surface and were put back to dp/4",
+         loop_.n_put_back,
          "a particle whose pressure no longer holds it off the wall (squeezed between a body "
          "and the wall, or in tension) would otherwise pass through the wall band");
 }
