@@ -44,6 +44,9 @@ struct StabilityRun {
   bool numerical_failure = false;
   std::string diagnostic;
   double max_speed = 0, final_ke = 0, peak_ke = 0;
+  /// The median over the moving particles of the distance to the nearest other one, at the end
+  /// [m]: the tensile instability pairs particles up and pulls it below the spacing.
+  double median_spacing = 0;
 };
 
 StabilityRun run_stability(const std::string& name, const std::vector<std::string>& overrides) {
@@ -63,6 +66,22 @@ StabilityRun run_stability(const std::string& name, const std::vector<std::strin
     out.peak_ke = std::max(out.peak_ke, row[3]);
     out.max_speed = std::max(out.max_speed, row[5]);
     out.final_ke = row[3];
+  }
+  const auto& ps = scene.sph_stage()->particles();
+  const double* x = ps.data(sph::Field::position);
+  std::vector<std::size_t> moving;
+  for (std::size_t i = 0; i < ps.n_active(); ++i)
+    if (ps.kind()[i] == sph::Kind::fluid) moving.push_back(i);
+  std::vector<double> nearest;
+  for (std::size_t a : moving) {
+    double best = 1e300;
+    for (std::size_t b : moving)
+      if (b != a) best = std::min(best, std::hypot(x[2 * a] - x[2 * b], x[2 * a + 1] - x[2 * b + 1]));
+    nearest.push_back(best);
+  }
+  if (!nearest.empty()) {
+    std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+    out.median_spacing = nearest[nearest.size() / 2];
   }
   std::cerr << name << ": dt first/min/max = " << out.result.initial_dt << " / " << out.result.min_dt
             << " / " << out.result.max_dt << " s, " << out.result.steps << " steps, peak KE "
@@ -183,8 +202,9 @@ TEST(SoilStability, CohesiveSoilInTensionWithAndWithoutArtificialStress) {
   // stress file; its free faces let it relax. The kinetic energy can never exceed the stored
   // elastic energy W A = sigma^2 (1 - nu - 2 nu^2) / E * A (energy conservation; viscosity only
   // removes energy). With artificial stress the run stays within it; without it the tensile
-  // instability (Swegle et al. 1995) may clump particles: the run must then either stay bounded
-  // or stop with the stability watch's diagnostic, and the outcome is printed.
+  // instability (Swegle et al. 1995) clumps particles: the run must then either stay bounded
+  // or stop with the stability watch's diagnostic, and when it runs to the end its particles
+  // must have paired up, where with artificial stress they keep their spacing.
   const double sigma = 2e4, nu = 0.3, E = 0.84e6, area = 0.2 * 0.1;
   const std::string file = testing::TempDir() + "/soil-tension-stress.h5";
   const std::vector<std::string> base = {"sph.dp=0.004", "sph.end_time=0.1",
@@ -219,8 +239,16 @@ TEST(SoilStability, CohesiveSoilInTensionWithAndWithoutArtificialStress) {
     EXPECT_NE(off.diagnostic.find("particle"), std::string::npos) << off.diagnostic;
   else
     EXPECT_LT(off.peak_ke, stored);
+  // Both sides of the remedy: without artificial stress the tensile instability pairs the
+  // particles up (median nearest spacing 0.85 dp at the end, measured 2026-12-24), with it the
+  // lattice keeps its spacing (0.96 dp; the block relaxing from tension would reach 1.02 dp).
+  // The line between them is set at 0.92 dp, 0.07 dp from one and 0.04 dp from the other.
+  const double dp = 0.004;
+  EXPECT_GT(on.median_spacing, 0.92 * dp);
+  if (!off.numerical_failure) EXPECT_LT(off.median_spacing, 0.92 * dp);
   std::cerr << "tension without artificial stress: "
             << (off.numerical_failure ? "stopped by the stability watch" : "ran to the end")
-            << ", peak KE / stored energy = " << off.peak_ke / stored
-            << "; with it: " << on.peak_ke / stored << "\n";
+            << ", peak KE / stored energy = " << off.peak_ke / stored << ", median spacing "
+            << off.median_spacing / dp << " dp; with it: " << on.peak_ke / stored << ", "
+            << on.median_spacing / dp << " dp\n";
 }
