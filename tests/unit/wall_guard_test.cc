@@ -172,3 +172,29 @@ TEST(WallGuard, ACornerAndACurveProjectOntoTheirClosestPoints) {
   }
   EXPECT_EQ(guard.apply(ps), 0u);
 }
+
+TEST(WallGuard, WorksOnThe3DTankFaces) {
+  // A 1 m cube walled on all faces but the top; dp = 0.1 m, so dp/4 = 0.025 m.
+  const double dp = 0.1;
+  TankGeometry g;
+  g.dim = 3;
+  g.tank.upper = {1, 1, 1};
+  g.walled = {true, true, true, true, true, false};
+  g.wall_layers = 3;
+  const WallGuard guard(g, dp);
+  ParticleSet ps(3);
+  const double a[3] = {0.5, 0.5, -0.05}, b[3] = {1.04, 0.5, 0.5}, c[3] = {0.5, 0.5, 1.5};
+  for (const double* x : {a, b, c}) ps.add(x, Kind::fluid, 0, 1.0, 1000.0);
+  ps.set_n_active(3);
+  double* v = ps.data(Field::velocity);
+  for (int k = 0; k < 9; ++k) v[k] = -1;  // every particle moving towards -x, -y, -z
+  v[3] = 1;                               // the second one towards the +x face it is behind
+  EXPECT_EQ(guard.apply(ps), 2u);
+  const double* x = ps.data(Field::position);
+  EXPECT_EQ(x[2], -0.25 * dp);      // back from the bottom
+  EXPECT_EQ(v[2], 0.0);             // its motion into the bottom removed
+  EXPECT_EQ(v[0], -1.0);            // the rest kept
+  EXPECT_EQ(x[3], 1.0 + 0.25 * dp); // back from the +x face
+  EXPECT_EQ(v[3], 0.0);
+  EXPECT_EQ(x[8], 1.5);             // above the open top: not a wall
+}
