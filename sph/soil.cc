@@ -277,6 +277,11 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "pore pressure beyond it continued linearly through 0 at the surface, whose depth "
              "below each particle comes from the particle's Shepard sum); false: it is "
              "impermeable, as the walls always are");
+  s.add_real(section, "surface_pore_pressure", 0, 0, 1e9, "Pa",
+             "pore_pressure = consolidating with drained_surface: the pore pressure u_s the "
+             "drained surface holds instead of 0 (the pore pressure beyond it continued "
+             "linearly through u_s): a pond of depth h over the surface holds rho_w g h, with "
+             "surface_pressure the same for its weight");
   s.add_real(section, "surface_pressure", 0, 0, 1e9, "Pa",
              "a uniform load q on the free surface of the soil body (a surcharge: the total "
              "normal stress there is -q), applied from t = 0; the walls carry it");
@@ -396,6 +401,11 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
   rho_w_ = prm.real("sph.soil.pore_fluid_density");
   drained_surface_ = prm.boolean("sph.soil.drained_surface");
   surface_pressure_ = prm.real("sph.soil.surface_pressure");
+  surface_pore_pressure_ = prm.real("sph.soil.surface_pore_pressure");
+  if (surface_pore_pressure_ > 0 && !(pore_ == PorePressure::consolidating && drained_surface_))
+    throw core::InputError(file, "sph.soil.surface_pore_pressure",
+                           "a pore pressure on the drained surface needs pore_pressure = "
+                           "consolidating and drained_surface = true");
   if (pore_ == PorePressure::consolidating) calibrate_drained_surface();
   if (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating) {
     // The pore fluid stiffens the mixture's volume: it adds K_f to the P-wave modulus.
@@ -489,7 +499,13 @@ void SoilModule::initialize(ParticleSet& ps) {
               ? "consolidating: changing with the volume at K_f = " +
                     (std::ostringstream() << k_f_).str() +
                     " Pa and with the Darcy flow of the pore water (walls impermeable, the free "
-                    "surface " + (drained_surface_ ? "drained" : "impermeable") + ")"
+                    "surface " +
+                    (!drained_surface_ ? std::string("impermeable")
+                     : surface_pore_pressure_ > 0
+                         ? "drained at u_s = " +
+                               (std::ostringstream() << surface_pore_pressure_).str() + " Pa"
+                         : std::string("drained")) +
+                    ")"
                                              : "dissipating as exp(-t / " +
                                                    std::to_string(pore_time_) + " s)")
       << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - u I, the "
@@ -683,6 +699,7 @@ nlohmann::json SoilModule::report() const {
     out["hydraulic_conductivity k [m/s], by material"] = k;
     out["pore_fluid_density rho_w [kg/m3]"] = rho_w_;
     out["drained_surface"] = drained_surface_;
+    if (surface_pore_pressure_ > 0) out["surface_pore_pressure [Pa]"] = surface_pore_pressure_;
     out["flow sub-steps per step, mean"] =
         flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;
     out["flow sub-steps per step, most"] = flow_substeps_max_;

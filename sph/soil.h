@@ -182,6 +182,7 @@ class SoilModule : public Module {
   bool drained_surface_ = true;  ///< the free surface is drained at u = 0 (consolidating)
   /// sph.soil.surface_pressure: a uniform load q on the body's free surface [Pa].
   double surface_pressure_ = 0;
+  double surface_pore_pressure_ = 0;  ///< u_s the drained surface holds [Pa]
   std::vector<double> surcharge_acc_;  ///< its acceleration per particle [m/s2]
   std::vector<double> pore_rate_;      ///< du/dt of the flow per particle [Pa/s]
   std::vector<double> wall_phi_;  ///< phi = u - rho_w g . x of each wall particle's image [Pa]

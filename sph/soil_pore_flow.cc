@@ -134,6 +134,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   const double rho_w = rho_w_, eta2 = 0.01 * env_.h * env_.h, w0 = kernel.w(0.0);
   const double* gravity = env_.gravity.data();
   const bool drained = drained_surface_;
+  const double u_surface = surface_pore_pressure_;
   const double inv_interior = 1.0 / drained_interior_;
   const double least_depth = smallest_depth * env_.dp;
   const std::vector<double>& shares = drained_shepard_;
@@ -211,9 +212,10 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         gs += gravity[d] * S1[d];
       }
       s1 = std::sqrt(s1);
-      // 2 k_i (-u_i |S1| / d + rho_w g . S1)
+      // 2 k_i (-(u_i - u_s) |S1| / d + rho_w g . S1)
       diag -= coefficient * 2.0 * k_i * s1 / depth;
       constant += coefficient * 2.0 * k_i * rho_w * gs;
+      if (u_surface != 0) constant += coefficient * 2.0 * k_i * u_surface * s1 / depth;
     }
     flow_diag_[i] = diag;
     flow_const_[i] = constant;

@@ -30,6 +30,9 @@ const std::vector<double> isochrone_depths = {0.25, 0.5, 0.75, 1.0};
 constexpr double saturated_stress_target = 0.02;
 constexpr double saturated_pore_target = 0.01;
 constexpr double saturated_column_time = 0.5;
+/// T_v of the end of the pond column: the excess left from u0 decays as exp(-pi^2 T_v / 4),
+/// 6e-4 of (u_s - u0) by then.
+constexpr double pond_column_tv = 3.0;
 }  // namespace
 
 double terzaghi_excess(double zeta, double tv) {
@@ -231,6 +234,65 @@ SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, in
                       out.pore_error <= saturated_pore_target;
   out.max_speed = run.summary.back()[5];
   return out;
+}
+
+PondColumnLevel run_pond_column_level(const VerifyOptions& options, int level) {
+  const std::string name = "pond-column-level" + std::to_string(level);
+  const Column col = write_column(options, level, name, true);
+  auto overrides = column_overrides(col, pond_column_tv * col.H * col.H / col.c_v);
+  overrides.push_back(setting("sph.soil.surface_pore_pressure", col.q));
+  const CaseRun run = run_case(options, col.scene_file, overrides, name);
+  const sph::ParticleSet& ps = run.scene->sph_stage()->particles(0);
+  const double* x = ps.data(sph::Field::position);
+  const double* s = ps.data(sph::Field::stress);
+  const double* u = ps.data(sph::Field::pore_pressure);
+  const double gamma_buoyant = (col.rho - col.rho_w) * col.g;
+  PondColumnLevel out;
+  out.u0 = col.u0;
+  out.u_s = col.q;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double depth = col.top - x[2 * i + 1];
+    out.pond_error =
+        std::max(out.pond_error, std::abs(u[i] - col.gamma_w * depth - col.q) / col.q);
+    if (depth < 3 * col.dp) continue;
+    // The total stress carries the pond's weight q; the effective stress does not.
+    const double effective = s[6 * i + 1] + u[i], exact = -gamma_buoyant * depth;
+    out.stress_error =
+        std::max(out.stress_error, std::abs(effective - exact) / (col.rho * col.g * depth));
+  }
+  out.result = level_result(run, level, col.dp);
+  out.result.error = std::max(out.pond_error, out.stress_error);
+  out.result.passed = out.pond_error <= saturated_pore_target &&
+                      out.stress_error <= saturated_stress_target;
+  return out;
+}
+
+int verify_pond_column(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = false;
+  for (int k = 0; k < options.levels; ++k) {
+    const PondColumnLevel l = run_pond_column_level(options, k);
+    passed = l.result.passed;
+    rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                    l.result.wall_seconds, l.result.error, l.pond_error, l.stress_error, l.u0,
+                    l.u_s, l.result.passed ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  pond-column level " << k << ": dp = " << l.result.dp << " m, " << l.result.particles
+      << " particles, " << l.result.steps << " steps, " << l.result.wall_seconds
+      << " s; the excess pore pressure from " << l.u0 << " Pa to the pond's " << l.u_s
+      << " Pa within " << 100 * l.pond_error << " % at every depth, sigma'_v within "
+      << 100 * l.stress_error << " % of gamma_sat z of the buoyant weight below the top three "
+      << "layers";
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/pond-column.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "error (the larger)",
+               "max |u - gamma_w z - u_s| / u_s",
+               "max |sigma'_v - gamma' z| / (gamma_sat z) (z >= 3 dp)", "u0 [Pa]", "u_s [Pa]",
+               "passed"},
+              rows);
+  return passed ? 0 : 1;
 }
 
 int verify_saturated_column(const VerifyOptions& options) {

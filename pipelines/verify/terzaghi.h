@@ -51,4 +51,20 @@ struct SaturatedColumnLevel {
 /// Runs level k (dp = 0.04 m / 2^k).
 SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, int level);
 
+/// The loaded column under a pond: its drained top holds the pond's pressure, u_s = q
+/// (sph.soil.surface_pore_pressure, with the pond's weight q as surface_pressure), from the
+/// undrained state at t = 0+ to T_v = 3. The excess pore pressure rises from u0 to u_s at every
+/// depth, and the effective stress returns to the buoyant weight: a pond changes no effective
+/// stress once the flow has settled.
+struct PondColumnLevel {
+  LevelResult result;       ///< error: the larger of the two below
+  double pond_error = 0;    ///< max |u - gamma_w z - u_s| / u_s, every particle [-]
+  double stress_error = 0;  ///< max |sigma'_v - gamma' z| / (gamma_sat z), z >= 3 dp [-]
+  double u0 = 0;            ///< the undrained excess at t = 0+ [Pa]
+  double u_s = 0;           ///< the pond's pressure [Pa]
+};
+
+/// Runs level k (dp = 0.04 m / 2^k).
+PondColumnLevel run_pond_column_level(const VerifyOptions& options, int level);
+
 }  // namespace geohazard::pipelines

@@ -31,6 +31,7 @@ int verify_fem_kozeny(const VerifyOptions& options);
 int verify_fem_gardner(const VerifyOptions& options);
 int verify_terzaghi(const VerifyOptions& options);
 int verify_saturated_column(const VerifyOptions& options);
+int verify_pond_column(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -79,6 +80,9 @@ const std::vector<VerificationCase>& verification_cases() {
        "U(T_v) and the isochrones against Terzaghi's series", verify_terzaghi},
       {"saturated-column", "two-phase soil: a saturated column at rest with its water table at "
        "its drained top: sigma'_v = gamma' z and u hydrostatic", verify_saturated_column},
+      {"pond-column", "two-phase soil: the loaded column under a pond of the load's depth "
+       "(its drained top at the pond's pressure): u rises to the pond's hydrostatic pressure "
+       "and sigma'_v returns to gamma' z", verify_pond_column},
   };
   return cases;
 }

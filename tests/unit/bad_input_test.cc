@@ -143,6 +143,10 @@ const std::vector<BadCase> cases = {
     scene("surface_pressure_friction_wall", "consolidating_column.prm",
           {"sph.soil.surface_pressure", "friction"})
         .with_args({"--set", "sph.soil.wall_condition=friction"}),
+    scene("surface_pore_pressure_impermeable_surface", "consolidating_column.prm",
+          {"sph.soil.surface_pore_pressure", "drained_surface = true"})
+        .with_args({"--set", "sph.soil.drained_surface=false", "--set",
+                    "sph.soil.surface_pore_pressure=1e4"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

@@ -63,3 +63,17 @@ TEST(SaturatedColumn, TheEffectiveStressIsTheBuoyantWeightAndThePorePressureStay
   EXPECT_LT(l.stress_error, 0.02);
   EXPECT_LT(l.max_speed, 1e-4);
 }
+
+TEST(PondColumn, UnderAPondThePorePressureRisesToThePondsAndTheEffectiveStressComesBack) {
+  // The loaded column (q = 10 kPa, dp = H/25) from its undrained state at t = 0+ (u0 = 8.81
+  // kPa), its drained top holding a pond's pressure u_s = q (sph.soil.surface_pore_pressure),
+  // to T_v = 3: the excess pore pressure rises to u_s at every depth within 1 % of u_s
+  // (measured 0.008 %; a top drained at 0 would leave it at 0, an error of 100 %), and
+  // sigma'_v returns to the buoyant weight -gamma' z within the saturated column's 2 % of
+  // gamma_sat z below the top three layers (measured 0.95 %).
+  const PondColumnLevel l =
+      run_pond_column_level(geohazard::testing_support::verify_options("pond-column"), 0);
+  EXPECT_NEAR(l.u0, 8813.6, 0.1);
+  EXPECT_LT(l.pond_error, 0.01);
+  EXPECT_LT(l.stress_error, 0.02);
+}
