@@ -8,11 +8,10 @@ namespace geohazard::sph {
 WallGuard::WallGuard(const TankGeometry& geometry, double dp)
     : geometry_(geometry), band_(geometry.wall_layers * dp), depth_(0.25 * dp) {
   for (int d = 0; d < 3; ++d) {
-    clear_lower_[d] = d < geometry.dim && geometry.walled[2 * d] ? geometry.tank.lower[d] - depth_
-                                                                 : -1e300;
-    clear_upper_[d] = d < geometry.dim && geometry.walled[2 * d + 1]
-                          ? geometry.tank.upper[d] + depth_
-                          : 1e300;
+    clear_lower_[d] =
+        d < geometry.dim && geometry.walled[2 * d] ? geometry.tank.lower[d] - depth_ : -1e300;
+    clear_upper_[d] =
+        d < geometry.dim && geometry.walled[2 * d + 1] ? geometry.tank.upper[d] + depth_ : 1e300;
   }
   for (const Polyline& line : geometry_.wall_lines) {
     LineCells c;
@@ -32,12 +31,15 @@ WallGuard::WallGuard(const TankGeometry& geometry, double dp)
       long lo_cell[2], hi_cell[2];
       for (int d = 0; d < 2; ++d) {
         const double lo = std::min(a[d], b[d]) - band_, up = std::max(a[d], b[d]) + band_;
-        lo_cell[d] = std::clamp(static_cast<long>(std::floor((lo - c.lower[d]) / band_)), 0L, c.n[d] - 1);
-        hi_cell[d] = std::clamp(static_cast<long>(std::floor((up - c.lower[d]) / band_)), 0L, c.n[d] - 1);
+        lo_cell[d] =
+            std::clamp(static_cast<long>(std::floor((lo - c.lower[d]) / band_)), 0L, c.n[d] - 1);
+        hi_cell[d] =
+            std::clamp(static_cast<long>(std::floor((up - c.lower[d]) / band_)), 0L, c.n[d] - 1);
       }
       for (long j = lo_cell[1]; j <= hi_cell[1]; ++j)
         for (long i = lo_cell[0]; i <= hi_cell[0]; ++i)
-          per_cell[static_cast<std::size_t>(j * c.n[0] + i)].push_back(static_cast<std::uint32_t>(s));
+          per_cell[static_cast<std::size_t>(j * c.n[0] + i)].push_back(
+              static_cast<std::uint32_t>(s));
     }
     c.start.assign(1, 0);
     for (const auto& list : per_cell) {

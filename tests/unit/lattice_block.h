@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "core/parameters.h"
-
 #include "sph/cell_grid.h"
 #include "sph/module.h"
 #include "sph/neighbour_list.h"

@@ -1,8 +1,9 @@
 // The wall surface as a constraint (sph/wall_guard.h): a moving particle more than dp/4 behind
 // a walled tank face or a wall line, within the wall band, is put back to dp/4 behind the
 // surface with its velocity into the wall taken away; particles on the fluid side, less than
-// dp/4 behind, past open faces and open line ends, or deeper than the band are left alone. The projection is checked against the closest point
-// computed over the whole line, independently of the guard's cells of candidate segments.
+// dp/4 behind, past open faces and open line ends, or deeper than the band are left alone.
+// The projection is checked against the closest point computed over the whole line,
+// independently of the guard's cells of candidate segments.
 #include "sph/wall_guard.h"
 
 #include <gtest/gtest.h>
@@ -50,15 +51,15 @@ TEST(WallGuard, PutsParticlesBehindTankFacesBackOntoThemAndLeavesTheRest) {
   const TankGeometry g = open_tank();
   const WallGuard guard(g, dp);
   const double depth = 0.25 * dp;
-  ParticleSet ps = moving({{1.0, -0.05},    // behind the bottom, moving down and sideways
-                           {-0.04, -0.05},  // behind the left face and the bottom (the corner)
-                           {0.5, -0.04},    // behind the bottom, already moving back out
-                           {2.05, -0.05},   // past the open right face, below the bottom's level
-                           {1.0, 0.02},     // inside the tank, moving down
-                           {1.0, -0.35},    // deeper than the band of 3 dp
-                           {1.0, -0.02}},   // behind the bottom by less than dp/4
-                          {{0.7, -1.5}, {-0.2, -0.3}, {0.1, 0.4}, {0.5, -1}, {0, -2}, {0, -1},
-                           {0, -1}});
+  ParticleSet ps =
+      moving({{1.0, -0.05},    // behind the bottom, moving down and sideways
+              {-0.04, -0.05},  // behind the left face and the bottom (the corner)
+              {0.5, -0.04},    // behind the bottom, already moving back out
+              {2.05, -0.05},   // past the open right face, below the bottom's level
+              {1.0, 0.02},     // inside the tank, moving down
+              {1.0, -0.35},    // deeper than the band of 3 dp
+              {1.0, -0.02}},   // behind the bottom by less than dp/4
+             {{0.7, -1.5}, {-0.2, -0.3}, {0.1, 0.4}, {0.5, -1}, {0, -2}, {0, -1}, {0, -1}});
   EXPECT_EQ(guard.apply(ps), 3u);
   // Back to dp/4 behind the face, the tangential velocity kept, the normal one into the wall
   // removed.
@@ -105,9 +106,9 @@ TEST(WallGuard, PutsParticlesBehindAnInclineBackOntoItWithTheirSlidingVelocity) 
     return Point2{along * t[0] + off * n[0], 0.2 + along * t[1] + off * n[1]};
   };
   const Point2 slide{2 * t[0] - 3 * n[0], 2 * t[1] - 3 * n[1]};  // 2 m/s down-slope, 3 into it
-  ParticleSet ps = moving(
-      {point(1, -0.04), point(1, -0.2), point(1, 0.04), point(1, -0.01), point(2.1, -0.04)},
-      {slide, slide, slide, slide, slide});
+  ParticleSet ps =
+      moving({point(1, -0.04), point(1, -0.2), point(1, 0.04), point(1, -0.01), point(2.1, -0.04)},
+             {slide, slide, slide, slide, slide});
   EXPECT_EQ(guard.apply(ps), 1u);
   const Point2 x0 = at(ps, Field::position, 0), v0 = at(ps, Field::velocity, 0);
   const Point2 on = point(1, -0.25 * dp);
@@ -191,10 +192,10 @@ TEST(WallGuard, WorksOnThe3DTankFaces) {
   v[3] = 1;                               // the second one towards the +x face it is behind
   EXPECT_EQ(guard.apply(ps), 2u);
   const double* x = ps.data(Field::position);
-  EXPECT_EQ(x[2], -0.25 * dp);      // back from the bottom
-  EXPECT_EQ(v[2], 0.0);             // its motion into the bottom removed
-  EXPECT_EQ(v[0], -1.0);            // the rest kept
-  EXPECT_EQ(x[3], 1.0 + 0.25 * dp); // back from the +x face
+  EXPECT_EQ(x[2], -0.25 * dp);       // back from the bottom
+  EXPECT_EQ(v[2], 0.0);              // its motion into the bottom removed
+  EXPECT_EQ(v[0], -1.0);             // the rest kept
+  EXPECT_EQ(x[3], 1.0 + 0.25 * dp);  // back from the +x face
   EXPECT_EQ(v[3], 0.0);
-  EXPECT_EQ(x[8], 1.5);             // above the open top: not a wall
+  EXPECT_EQ(x[8], 1.5);  // above the open top: not a wall
 }

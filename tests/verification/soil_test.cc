@@ -76,7 +76,8 @@ StabilityRun run_stability(const std::string& name, const std::vector<std::strin
   for (std::size_t a : moving) {
     double best = 1e300;
     for (std::size_t b : moving)
-      if (b != a) best = std::min(best, std::hypot(x[2 * a] - x[2 * b], x[2 * a + 1] - x[2 * b + 1]));
+      if (b != a)
+        best = std::min(best, std::hypot(x[2 * a] - x[2 * b], x[2 * a + 1] - x[2 * b + 1]));
     nearest.push_back(best);
   }
   if (!nearest.empty()) {
