@@ -116,6 +116,32 @@ Column write_column(const VerifyOptions& options, int level, const std::string& 
 }
 
 /// The overrides that run the scene on the column's particle file.
+/// A column whose flow has settled, against u = gamma_w z + u_s and sigma'_v = -gamma' z.
+struct SettledColumn {
+  double pore_miss = 0;      ///< max |u - gamma_w z - u_s|, every particle [Pa]
+  double stress_error = 0;   ///< max |sigma'_v - gamma' z| / (gamma_sat z), z >= 3 dp [-]
+  double buoyant_error = 0;  ///< the same / (gamma' z) [-]
+};
+
+SettledColumn settled_column(const Column& c, const sph::ParticleSet& ps, double u_s) {
+  const double* x = ps.data(sph::Field::position);
+  const double* s = ps.data(sph::Field::stress);
+  const double* u = ps.data(sph::Field::pore_pressure);
+  const double gamma_buoyant = (c.rho - c.rho_w) * c.g;
+  SettledColumn out;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double depth = c.top - x[2 * i + 1];
+    out.pore_miss = std::max(out.pore_miss, std::abs(u[i] - c.gamma_w * depth - u_s));
+    if (depth < 3 * c.dp) continue;  // below the top three layers, as the K0 column
+    const double effective = s[6 * i + 1] + u[i], exact = -gamma_buoyant * depth;
+    const double miss = std::abs(effective - exact);
+    out.stress_error = std::max(out.stress_error, miss / (c.rho * c.g * depth));
+    out.buoyant_error = std::max(out.buoyant_error, miss / std::abs(exact));
+  }
+  return out;
+}
+
 std::vector<std::string> column_overrides(const Column& c, double end_time) {
   return {setting("sph.dp", c.dp), "geometry.fluid=", "geometry.particle_file=" + c.file,
           "sph.soil.initial_stress=file", "output.fields=velocity, stress, pore_pressure, id",
@@ -211,23 +237,11 @@ SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, in
   const Column col = write_column(options, level, name, false);
   const CaseRun run =
       run_case(options, col.scene_file, column_overrides(col, saturated_column_time), name);
-  const sph::ParticleSet& ps = run.scene->sph_stage()->particles(0);
-  const double* x = ps.data(sph::Field::position);
-  const double* s = ps.data(sph::Field::stress);
-  const double* u = ps.data(sph::Field::pore_pressure);
-  const double gamma_buoyant = (col.rho - col.rho_w) * col.g;
+  const SettledColumn settled = settled_column(col, run.scene->sph_stage()->particles(0), 0.0);
   SaturatedColumnLevel out;
-  for (std::size_t i = 0; i < ps.n_active(); ++i) {
-    if (ps.kind()[i] != sph::Kind::fluid) continue;
-    const double depth = col.top - x[2 * i + 1];
-    const double u_exact = col.gamma_w * depth;
-    out.pore_error = std::max(out.pore_error, std::abs(u[i] - u_exact) / (col.gamma_w * col.H));
-    if (depth < 3 * col.dp) continue;  // below the top three layers, as the K0 column
-    const double effective = s[6 * i + 1] + u[i], exact = -gamma_buoyant * depth;
-    const double miss = std::abs(effective - exact);
-    out.stress_error = std::max(out.stress_error, miss / (col.rho * col.g * depth));
-    out.buoyant_error = std::max(out.buoyant_error, miss / std::abs(exact));
-  }
+  out.pore_error = settled.pore_miss / (col.gamma_w * col.H);
+  out.stress_error = settled.stress_error;
+  out.buoyant_error = settled.buoyant_error;
   out.result = level_result(run, level, col.dp);
   out.result.error = std::max(out.stress_error, out.pore_error);
   out.result.passed = out.stress_error <= saturated_stress_target &&
@@ -242,25 +256,13 @@ PondColumnLevel run_pond_column_level(const VerifyOptions& options, int level) {
   auto overrides = column_overrides(col, pond_column_tv * col.H * col.H / col.c_v);
   overrides.push_back(setting("sph.soil.surface_pore_pressure", col.q));
   const CaseRun run = run_case(options, col.scene_file, overrides, name);
-  const sph::ParticleSet& ps = run.scene->sph_stage()->particles(0);
-  const double* x = ps.data(sph::Field::position);
-  const double* s = ps.data(sph::Field::stress);
-  const double* u = ps.data(sph::Field::pore_pressure);
-  const double gamma_buoyant = (col.rho - col.rho_w) * col.g;
+  // The total stress carries the pond's weight q; the effective stress does not.
+  const SettledColumn settled = settled_column(col, run.scene->sph_stage()->particles(0), col.q);
   PondColumnLevel out;
   out.u0 = col.u0;
   out.u_s = col.q;
-  for (std::size_t i = 0; i < ps.n_active(); ++i) {
-    if (ps.kind()[i] != sph::Kind::fluid) continue;
-    const double depth = col.top - x[2 * i + 1];
-    out.pond_error =
-        std::max(out.pond_error, std::abs(u[i] - col.gamma_w * depth - col.q) / col.q);
-    if (depth < 3 * col.dp) continue;
-    // The total stress carries the pond's weight q; the effective stress does not.
-    const double effective = s[6 * i + 1] + u[i], exact = -gamma_buoyant * depth;
-    out.stress_error =
-        std::max(out.stress_error, std::abs(effective - exact) / (col.rho * col.g * depth));
-  }
+  out.pond_error = settled.pore_miss / col.q;
+  out.stress_error = settled.stress_error;
   out.result = level_result(run, level, col.dp);
   out.result.error = std::max(out.pond_error, out.stress_error);
   out.result.passed = out.pond_error <= saturated_pore_target &&
