@@ -34,6 +34,7 @@ add_library(geohazard_pipelines
   verify/hydrostatic.cc
   verify/hydrostatic_ground.cc
   verify/terzaghi.cc
+  verify/rainfall_column.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc
   verify/k0_column.cc

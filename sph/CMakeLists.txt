@@ -13,6 +13,7 @@ add_library(geohazard_sph
   soil.cc
   soil_initial_state.cc
   soil_pore_flow.cc
+  soil_unsaturated.cc
   soil_pairs.cc
   sph_stage.cc
   runout.cc

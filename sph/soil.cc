@@ -19,11 +19,15 @@ const char* const section = "sph.soil";
 constexpr double degree = M_PI / 180.0;
 
 /// Keys of a soil material: each named material's section holds a copy of these.
+// clang-format off
 const std::vector<std::string> material_keys = {
-    "density",        "youngs_modulus",          "poisson_ratio",    "model",
-    "cohesion",       "friction_angle",          "dilation_angle",   "softening",
-    "residual_cohesion", "residual_friction_angle", "softening_strain", "tension_cutoff",
-    "dp_match",       "k0",                      "wall_friction_angle", "hydraulic_conductivity"};
+    "density",           "youngs_modulus",          "poisson_ratio",       "model",
+    "cohesion",          "friction_angle",          "dilation_angle",      "softening",
+    "residual_cohesion", "residual_friction_angle", "softening_strain",    "tension_cutoff",
+    "dp_match",          "k0",                      "wall_friction_angle", "hydraulic_conductivity",
+    "retention",         "porosity",                "g_a",                 "g_n",
+    "g_l",               "residual_saturation",     "k_rel_min"};
+// clang-format on
 
 materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
   materials::Strength s;
@@ -93,7 +97,10 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                  prm.real(sec + ".k0"),
                  std::tan(prm.real(sec + ".wall_friction_angle") * degree),
                  0,
-                 prm.real(sec + ".hydraulic_conductivity")};
+                 prm.real(sec + ".hydraulic_conductivity"),
+                 false,
+                 materials::Retention{},
+                 0.4};
   if (m.law.model() != SoilLaw::Model::elastic) {
     if (st.psi > st.phi0 + 1e-12)
       throw core::InputError(file, sec + ".dilation_angle",
@@ -109,6 +116,22 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                            "apex c' cot(phi'); leave the key at -1 or use model = drucker_prager");
   m.c_p = m.law.elasticity().p_wave_speed(rho0);
   if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
+  const std::string retention = prm.text(sec + ".retention");
+  if (retention != "none") {
+    m.unsaturated = true;
+    m.retention.law = retention == "gardner" ? materials::RetentionLaw::gardner
+                                             : materials::RetentionLaw::van_genuchten;
+    m.retention.g_a = prm.real(sec + ".g_a");
+    m.retention.g_n = prm.real(sec + ".g_n");
+    m.retention.g_l = prm.real(sec + ".g_l");
+    m.retention.s_res = prm.real(sec + ".residual_saturation");
+    m.retention.k_rel_min = prm.real(sec + ".k_rel_min");
+    m.porosity = prm.real(sec + ".porosity");
+    if (m.retention.law == materials::RetentionLaw::van_genuchten && m.retention.g_n <= 1)
+      throw core::InputError(file, sec + ".g_n",
+                             "van Genuchten's n must exceed 1 (the retention curve needs "
+                             "(n - 1) / n > 0)");
+  }
   return m;
 }
 
@@ -263,11 +286,47 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "hydraulic conductivity k of the saturated soil, Darcy's q = -k grad(h) with the "
              "piezometric head h = u / gamma_w + z (pore_pressure = consolidating); between two "
              "materials the harmonic mean");
+  s.add_selection(section, "retention", "none", "none|van_genuchten|gardner",
+                  "pore water of an unsaturated soil (pore_pressure = consolidating): none (a "
+                  "pore at u <= 0 holds air, takes no flow and keeps its u); van_genuchten or "
+                  "gardner (materials/retention.h, the FEM stage's laws): the saturation S(psi) "
+                  "and relative conductivity k_rel(psi) at the pressure head psi = u / gamma_w, "
+                  "the flow advancing the water content n S + u / K_f (Richards' equation with "
+                  "the volume change of the skeleton), and Bishop's effective stress sigma' = "
+                  "sigma + S u I");
+  s.add_real(section, "porosity", 0.4, 1e-3, 0.999, "-",
+             "porosity n of a soil with a retention law: its water content is n S");
+  s.add_real(section, "g_a", 1, 1e-6, 1e6, "1/m",
+             "retention: van Genuchten's (PLAXIS) g_a, the inverse of the air-entry head, or "
+             "Gardner's alpha");
+  s.add_real(section, "g_n", 2, 1, 20, "-",
+             "retention: van Genuchten's pore-size distribution exponent g_n (> 1)");
+  s.add_real(section, "g_l", 0.5, -10, 10, "-",
+             "retention: van Genuchten-Mualem pore connectivity g_l");
+  s.add_real(section, "residual_saturation", 0, 0, 0.99, "-",
+             "retention: residual saturation S_res (S = S_res + (1 - S_res) S_e)");
+  s.add_real(section, "k_rel_min", 1e-4, 1e-12, 1, "-",
+             "retention: the least relative conductivity k_rel (a dry soil still conducts)");
+  s.add_real(section, "rainfall", 0, 0, 1, "m/s",
+             "pore_pressure = consolidating with a retention law in every material: the "
+             "infiltration rate r of rain on the free surface (falling along gravity: a "
+             "surface inclined at beta takes r cos(beta) per unit area, one that faces down "
+             "none), taken in by the particles under the surface; where such a particle is "
+             "saturated (u >= u_s) the surface drains at u_s instead if drained_surface "
+             "(ponding: the rain the soil cannot take runs off)");
+  s.add_text(section, "drained_walls", "",
+             "pore_pressure = consolidating: walls that drain at a total head, 'x0, y0, x1, y1: "
+             "head H; ...' (3D: x0, y0, z0, x1, y1, z1): a wall particle whose point on the wall "
+             "surface (midway to its mirror image) lies in the box holds the total head H [m] "
+             "there, u = gamma_w (H - z) (a drainage blanket, a toe drain, a reservoir face); "
+             "the other walls are impermeable");
   s.add_text(section, "water_table", "",
              "elevation [m] of the water table of the K0 state (initial_stress = k0, a "
              "pore_pressure rule other than none): below it u = rho_w g (z_w - z) and the K0 "
              "applies to the effective stress, sigma'_v = sigma_v + u with sigma_v the weight of "
-             "the (saturated) soil above; above it u = 0; empty: no water table (dry, or the "
+             "the (saturated) soil above; above it u = 0, or with a retention law the "
+             "hydrostatic suction u = -rho_w g (z - z_w) and sigma'_v = sigma_v + S u; empty: "
+             "no water table (dry, or the "
              "pore pressure of a particle file)");
   s.add_real(section, "pore_fluid_density", 1000, 1, 1e5, "kg/m3",
              "density rho_w of the pore water (the hydrostatic gradient rho_w g of "
@@ -406,10 +465,31 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
     throw core::InputError(file, "sph.soil.surface_pore_pressure",
                            "a pore pressure on the drained surface needs pore_pressure = "
                            "consolidating and drained_surface = true");
+  {
+    double g2 = 0;
+    for (double g : env_.gravity) g2 += g * g;
+    gamma_w_ = g2 > 0 ? rho_w_ * std::sqrt(g2) : rho_w_;
+  }
+  for (const SoilMaterial& m : materials_) unsaturated_ = unsaturated_ || m.unsaturated;
+  unsaturated_ =
+      unsaturated_ && (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating);
+  rainfall_ = prm.real("sph.soil.rainfall");
+  if (rainfall_ > 0) {
+    if (prm.text("sph.soil.pore_pressure") != "consolidating")
+      throw core::InputError(file, "sph.soil.rainfall",
+                             "rain enters the soil through the flow of its pore water: it needs "
+                             "pore_pressure = consolidating");
+    for (const SoilMaterial& m : materials_)
+      if (!m.unsaturated)
+        throw core::InputError(file, m.section + ".retention",
+                               "rainfall needs the retention law of every material (material " +
+                                   m.name + " has none): the rain enters unsaturated pores");
+  }
+  read_drained_walls(prm);
   if (pore_ == PorePressure::consolidating) calibrate_drained_surface();
+  k_f_ = prm.real("sph.soil.pore_fluid_bulk_modulus");
   if (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating) {
     // The pore fluid stiffens the mixture's volume: it adds K_f to the P-wave modulus.
-    k_f_ = prm.real("sph.soil.pore_fluid_bulk_modulus");
     c_p_ = 0;
     for (SoilMaterial& m : materials_) {
       m.c_p = std::sqrt(m.c_p * m.c_p + k_f_ / m.rho0);
@@ -479,37 +559,48 @@ void SoilModule::initialize(ParticleSet& ps) {
   if (has_water_table_) set_water_table(ps);
   warn_inadmissible_initial_stress(ps);
   if (pore_ != PorePressure::none) {
-    // The file's stress is effective: the particles carry the total stress sigma' - u I.
+    // The file's stress is effective: the particles carry the total stress sigma' - chi u I.
     if (!has_water_table_) read_pore_pressure(ps);
     const double* u = ps.data(Field::pore_pressure);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) s[6 * i + c] -= u[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double chi_u = bishop_chi(materials_[material[i]], u[i]) * u[i];
+      for (int c = 0; c < 3; ++c) s[6 * i + c] -= chi_u;
+    }
     if (trigger_) start_with_trigger_pore_pressure(ps);
     std::ostringstream m;
     m << "sph.soil: the pore pressure of "
-      << (has_water_table_ ? "the water table at z = " + (std::ostringstream() << water_table_).str() +
-                                 " m (sph.soil.water_table)"
-                           : initial_stress_file_)
-      << " (up to " << pore_largest_
-      << " Pa) is "
+      << (has_water_table_
+              ? "the water table at z = " + (std::ostringstream() << water_table_).str() +
+                    " m (sph.soil.water_table)"
+              : initial_stress_file_)
+      << " (up to " << pore_largest_ << " Pa) is "
       << (pore_ == PorePressure::carried     ? std::string("carried with the particles")
           : pore_ == PorePressure::undrained ? "undrained, changing with the volume at K_f = " +
                                                    (std::ostringstream() << k_f_).str() + " Pa"
           : pore_ == PorePressure::consolidating
               ? "consolidating: changing with the volume at K_f = " +
                     (std::ostringstream() << k_f_).str() +
-                    " Pa and with the Darcy flow of the pore water (walls impermeable, the free "
-                    "surface " +
+                    " Pa and with the Darcy flow of the pore water (walls " +
+                    (drained_walls_.empty()
+                         ? std::string("impermeable")
+                         : std::to_string(drained_walls_.size()) +
+                               " boxes of them drained at a head, the others impermeable") +
+                    ", the free surface " +
                     (!drained_surface_ ? std::string("impermeable")
                      : surface_pore_pressure_ > 0
                          ? "drained at u_s = " +
                                (std::ostringstream() << surface_pore_pressure_).str() + " Pa"
                          : std::string("drained")) +
+                    (unsaturated_ ? std::string(" where saturated, closed to air where not") : "") +
+                    (rainfall_ > 0
+                         ? ", rain of " + (std::ostringstream() << rainfall_).str() + " m/s on it"
+                         : std::string()) +
+                    (unsaturated_ ? "; unsaturated with the retention laws of the materials" : "") +
                     ")"
-                                             : "dissipating as exp(-t / " +
-                                                   std::to_string(pore_time_) + " s)")
-      << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - u I, the "
-         "strength the effective stress";
+              : "dissipating as exp(-t / " + std::to_string(pore_time_) + " s)")
+      << " (sph.soil.pore_pressure): the momentum takes the total stress sigma' - "
+      << (unsaturated_ ? "chi u I (Bishop, chi = S)" : "u I")
+      << ", the strength the effective stress";
     core::Log::info(m.str());
   }
   soften_residual_zone(ps);
@@ -532,6 +623,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
   const double decay = pore_ == PorePressure::dissipating ? std::exp(-dt / pore_time_) : 1.0;
   const bool undrained = pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating;
   const double k_f = k_f_;
+  const bool unsaturated = unsaturated_;
   const std::int32_t* kind = ps.kind();
   const std::int32_t* material = ps.material();
   const SoilMaterial* table = materials_.data();
@@ -564,11 +656,22 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     // Undrained: a saturated particle's u follows its volume down to 0, where its pores take in
     // air; an unsaturated one (u <= 0, the suction of the mapped state) keeps it, its pores'
     // air taking the volume change.
-    const double u_new = !undrained       ? u_old * decay
-                         : u_old > 0.0    ? std::max(0.0, u_old - k_f * d_volume)
-                                          : u_old;
+    const SoilMaterial& mat = table[material[i]];
+    double u_new = !undrained    ? u_old * decay
+                   : u_old > 0.0 ? std::max(0.0, u_old - k_f * d_volume)
+                                 : u_old;
+    double chi_old = 1, chi_new = 1;
+    if (u && mat.unsaturated) {
+      // Bishop: sigma' = sigma + S u I. Undrained, the water content takes the pores' volume
+      // change in the share S the water fills, d theta = -S d_volume, the air the rest.
+      chi_old = chi_new = bishop_chi(mat, u_old);
+      if (unsaturated && d_volume != 0) {
+        u_new = pore_pressure_at(mat, water_content(mat, u_old) - chi_old * d_volume, u_old);
+        chi_new = bishop_chi(mat, u_new);
+      }
+    }
     if (u)
-      for (int a = 0; a < 3; ++a) state.stress(a, a) += u_old;
+      for (int a = 0; a < 3; ++a) state.stress(a, a) += chi_old * u_old;
     state.eps_p = eps_p[i];
     state.eps_pv = eps_pv[i];
     const materials::Regime regime = table[material[i]].law.advance(state, d_eps, d_spin);
@@ -582,7 +685,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
     so[4] = dim == 3 ? 0.5 * (t(1, 2) + t(2, 1)) : 0.0;
     so[5] = dim == 3 ? 0.5 * (t(0, 2) + t(2, 0)) : 0.0;
     if (u) {
-      for (int c = 0; c < 3; ++c) so[c] -= u_new;
+      for (int c = 0; c < 3; ++c) so[c] -= chi_new * u_new;
       u[i] = u_new;
     }
     eps_p[i] = state.eps_p;
@@ -700,6 +803,38 @@ nlohmann::json SoilModule::report() const {
     out["pore_fluid_density rho_w [kg/m3]"] = rho_w_;
     out["drained_surface"] = drained_surface_;
     if (surface_pore_pressure_ > 0) out["surface_pore_pressure [Pa]"] = surface_pore_pressure_;
+    if (unsaturated_) {
+      nlohmann::json laws = nlohmann::json::object();
+      for (const auto& m : materials_) {
+        if (!m.unsaturated) {
+          laws[m.name] = "none";
+          continue;
+        }
+        const materials::Retention& r = m.retention;
+        laws[m.name] = {
+            {"retention", r.law == materials::RetentionLaw::gardner ? "gardner" : "van_genuchten"},
+            {"porosity n", m.porosity},
+            {"g_a [1/m]", r.g_a},
+            {"g_n", r.g_n},
+            {"g_l", r.g_l},
+            {"residual_saturation", r.s_res},
+            {"k_rel_min", r.k_rel_min}};
+      }
+      out["retention, by material (Bishop's chi = S)"] = laws;
+    }
+    if (rainfall_ > 0) out["rainfall r [m/s]"] = rainfall_;
+    if (!drained_walls_.empty()) {
+      nlohmann::json walls = nlohmann::json::array();
+      for (const DrainedWall& w : drained_walls_) {
+        nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
+        for (int d = 0; d < env_.dim; ++d) {
+          lo.push_back(w.lo[d]);
+          hi.push_back(w.hi[d]);
+        }
+        walls.push_back({{"box lower [m]", lo}, {"box upper [m]", hi}, {"head H [m]", w.head}});
+      }
+      out["drained_walls"] = walls;
+    }
     out["flow sub-steps per step, mean"] =
         flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;
     out["flow sub-steps per step, most"] = flow_substeps_max_;

@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "materials/retention.h"
 #include "sph/module.h"
 #include "sph/soil_law.h"
 
@@ -40,6 +41,12 @@ struct SoilMaterial {
   double c_p;        ///< P-wave speed sqrt((K + 4G/3) / rho_0) [m/s]
   /// Hydraulic conductivity k of pore_pressure = consolidating (Darcy: q = -k grad h) [m/s].
   double k_h = 0;
+  /// sph.soil.retention not none: the pores hold water and air below the air entry, with the
+  /// saturation S(psi) and relative conductivity k_rel(psi) of the retention law at the
+  /// pressure head psi = u / gamma_w (pore_pressure = consolidating).
+  bool unsaturated = false;
+  materials::Retention retention;
+  double porosity = 0.4;  ///< n [-] (the water content n S of an unsaturated material)
 };
 
 class SoilModule : public Module {
@@ -86,6 +93,18 @@ class SoilModule : public Module {
   const SoilLaw& law() const { return materials_.front().law; }
   /// Largest number of plastic (non-elastic) updates in one step since the start.
   long plastic_updates() const { return plastic_updates_; }
+  /// Bishop's chi of a particle of material m at pore pressure u: S(u / gamma_w) where an
+  /// unsaturated material holds a suction (u < 0), 1 otherwise; the effective stress is
+  /// sigma' = sigma + chi u I (tension positive, u compression positive).
+  double bishop_chi(const SoilMaterial& m, double u) const;
+  /// Water content theta(u) = n S(u / gamma_w) + u / K_f of an unsaturated material per unit
+  /// volume of the mixture [-] (soil_unsaturated.cc).
+  double water_content(const SoilMaterial& m, double u) const;
+  /// Its capacity d theta / du [1/Pa] (> 0: at least 1 / K_f).
+  double water_capacity(const SoilMaterial& m, double u) const;
+  /// The u at which water_content(m, u) = theta [Pa], by Newton's method from guess inside a
+  /// bracket kept by bisection (theta is strictly increasing in u).
+  double pore_pressure_at(const SoilMaterial& m, double theta, double guess) const;
 
  private:
   template <class K>
@@ -107,6 +126,9 @@ class SoilModule : public Module {
   /// explicit sub-steps as the flow's own stability needs (positions fixed within the step);
   /// u and the total stress change together, the effective stress stays (soil_pore_flow.cc).
   void advance_pore_flow(ParticleSet& particles, double dt);
+  /// advance_pore_flow with unsaturated materials: sub-steps of the water content, each as long
+  /// as the capacities at the current u allow (soil_pore_flow.cc).
+  void advance_unsaturated_flow(ParticleSet& particles, double dt);
   /// The flow's coefficients at the step's positions (flow_coef_, flow_diag_, flow_const_);
   /// returns the largest diagonal rate a_ii [1/s] (a sub-step must keep dt a_ii <= 1).
   template <class K>
@@ -121,10 +143,15 @@ class SoilModule : public Module {
   /// walls_current: wall_phi_ already holds the walls' phi of this u.
   void pore_flow_rates(const ParticleSet& particles, const NeighbourList& neighbours,
                        bool walls_current);
+  /// Reads sph.soil.drained_walls into drained_walls_; throws InputError naming the key.
+  void read_drained_walls(const core::Parameters& prm);
+  /// sph.soil.drained_walls: the total head [m] of the box that holds point b, or NaN.
+  double drained_wall_head(const double* b) const;
   /// The acceleration of the free-surface load sph.soil.surface_pressure into surcharge_acc_.
   void compute_surcharge(const ParticleSet& particles, const NeighbourList& neighbours);
   /// The drained surface's lattice calibration: the Shepard sums of the rows of a regular
-  /// lattice below a flat free surface (drained_shepard_) at their distances (drained_depth_).
+  /// lattice below a flat free surface (drained_shepard_) at their distances (drained_depth_),
+  /// and the Laplacian's lattice normalisation laplacian_norm_.
   void calibrate_drained_surface();
   void read_initial_stress(ParticleSet& particles) const;
   /// Field::pore_pressure from the file's dataset pore_pressure (soil particles in id order).
@@ -193,6 +220,27 @@ class SoilModule : public Module {
   std::vector<double> flow_coef_, flow_diag_, flow_const_;
   std::vector<double> drained_shepard_, drained_depth_;  ///< calibrate_drained_surface [-, m]
   double drained_interior_ = 1;  ///< the lattice interior's Shepard sum [-]
+  /// A material has a retention law: the flow then advances the water content theta of its
+  /// particles and takes k_rel(psi) (soil_unsaturated.cc).
+  bool unsaturated_ = false;
+  double gamma_w_ = 9810;  ///< unit weight of the pore water rho_w |g| [N/m3]
+  /// sph.soil.rainfall: the infiltration rate r on the free surface [m/s].
+  double rainfall_ = 0;
+  /// The second moment -sum_j V_j F_ij r^2 / (r^2 + eta^2) x_1^2 of the flow's Laplacian on the
+  /// lattice (1 for the kernel integral with eta = 0): the flow's coefficients are divided by it
+  /// (calibrate_drained_surface) [-].
+  double laplacian_norm_ = 1;
+  /// sph.soil.drained_walls: boxes [lo, hi] of wall surface points held at a total head [m].
+  struct DrainedWall {
+    double lo[3], hi[3];
+    double head;
+  };
+  std::vector<DrainedWall> drained_walls_;
+  std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
+  std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]
+  /// Per wall particle, with unsaturated materials: the soil particle nearest its image, whose
+  /// reflection it stands for in the flow (soil_pore_flow.cc), or 0xffffffff.
+  std::vector<std::uint32_t> flow_ghost_;
   const NeighbourList* flow_neighbours_ = nullptr;  ///< the step's list (configuration_rates)
   long flow_substeps_ = 0;       ///< flow sub-steps, all steps
   long flow_steps_ = 0;          ///< steps with flow

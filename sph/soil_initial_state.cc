@@ -71,9 +71,12 @@ void SoilModule::set_water_table(ParticleSet& ps) {
   for (std::size_t i = 0; i < ps.size(); ++i) {
     u[i] = 0;
     if (kind[i] != Kind::fluid) continue;
-    u[i] = gamma_w * std::max(0.0, water_table_ - x[dim * i + up]);
-    pore_largest_ = std::max(pore_largest_, u[i]);
-    const double sv = s[6 * i + up] + u[i];  // effective
+    // Above the table an unsaturated material holds the hydrostatic suction, the others air.
+    const SoilMaterial& mat = materials_[material[i]];
+    u[i] = gamma_w * (water_table_ - x[dim * i + up]);
+    if (!mat.unsaturated) u[i] = std::max(0.0, u[i]);
+    pore_largest_ = std::max(pore_largest_, std::abs(u[i]));
+    const double sv = s[6 * i + up] + bishop_chi(mat, u[i]) * u[i];  // effective
     const double k0 = materials_[material[i]].k0;
     for (int c = 0; c < 3; ++c) s[6 * i + c] = k0 * sv;
     s[6 * i + up] = sv;

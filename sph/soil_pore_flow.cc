@@ -5,17 +5,18 @@
 //   du/dt = K_f (-tr D + div(k / gamma_w grad phi)),   phi = u - rho_w g . x,
 // the volume part in the stress update (as undrained), the Darcy part here, with the Laplacian
 // of Brookshaw (1985) and Cleary & Monaghan (1999):
-//   div(k grad phi)_i = sum_j V_j 2 k_ij (phi_i - phi_j) F_ij r^2 / (r^2 + eta^2),
+//   div(k grad phi)_i = sum_j V_j 2 k_ij (phi_i - phi_j) F_ij r^2 / (r^2 + eta^2) / lambda,
+// lambda the sum's second moment on the lattice (calibrate_drained_surface),
 // F_ij = (1/r) dW/dr, k_ij the harmonic mean. Walls are impermeable: a wall particle holds the
 // phi of its mirror image in the soil, so that the wall is a plane of symmetry of phi (leaving
 // the walls out of the sum instead halves the curvature the sum sees next to them: the column
-// then drains as one about a spacing longer). A drained free surface: the neighbours missing beyond it hold u continued linearly
-// through 0 at the surface, u_j = u_i (x_ij . n + d) / d with n the outward normal and d the
-// depth of particle i below the surface. Their part of the sum needs only the first moment of
-// the missing support, which is minus that of the present one (S1 = sum_present w_ij x_ij, the
-// full support's being 0): 2 k_i (-u_i |S1| / d + rho_w g . S1). It vanishes for a hydrostatic
-// u = rho_w g d with the water table at the surface. The depth d comes from the particle's
-// Shepard sum, against that of the rows of a regular lattice below a flat surface.
+// then drains as one about a spacing longer). A drained free surface: the neighbours missing beyond
+// it hold u continued linearly through 0 at the surface, u_j = u_i (x_ij . n + d) / d with n the
+// outward normal and d the depth of particle i below the surface. Their part of the sum needs only
+// the first moment of the missing support, which is minus that of the present one (S1 = sum_present
+// w_ij x_ij, the full support's being 0): 2 k_i (-u_i |S1| / d + rho_w g . S1). It vanishes for a
+// hydrostatic u = rho_w g d with the water table at the surface. The depth d comes from the
+// particle's Shepard sum, against that of the rows of a regular lattice below a flat surface.
 #include <algorithm>
 #include <cmath>
 
@@ -25,6 +26,9 @@
 namespace geohazard::sph {
 
 namespace {
+constexpr int voigt[3][3] = {{0, 3, 5}, {3, 1, 4}, {5, 4, 2}};
+/// No soil particle near the image of a wall particle.
+constexpr std::uint32_t no_ghost = 0xffffffffu;
 /// A particle whose Shepard sum is below this share of the lattice interior's lies within the
 /// kernel's reach of a free surface (on the lattice: the top two rows at h = 1.5 dp).
 constexpr double surface_share = 0.99;
@@ -56,6 +60,23 @@ void SoilModule::calibrate_drained_surface() {
           }
       return sum;
     };
+    // The lattice's second moment of the Laplacian's weights, -sum_j V_j F_ij (r^2 / (r^2 +
+    // eta^2)) x_1^2 over a full support: 1 for the exact kernel integral with eta = 0, 0.985 on
+    // the lattice at h = 1.5 dp (eta^2 = 0.01 h^2 takes 1.2 % of it, the lattice sum 0.3 %).
+    // The flow divides by it, so that a gradient carries its Darcy flux on the lattice; it is
+    // also the sum dp sum_rows 2 |S1| of the first moments of the rows below a flat surface,
+    // so the rain a surface particle takes in, 2 r (g^ . S1) / norm, sums to r there.
+    const double eta2 = 0.01 * env_.h * env_.h;
+    double moment = 0;
+    for (int a = -reach; a <= reach; ++a)
+      for (int c = (D == 3 ? -reach : 0); c <= (D == 3 ? reach : 0); ++c)
+        for (int b = -reach; b <= reach; ++b) {
+          if (a == 0 && b == 0 && c == 0) continue;
+          const double r2 = (a * a + b * b + c * c) * dp * dp;
+          moment -=
+              volume * kernel.gradient_factor(std::sqrt(r2)) * r2 / (r2 + eta2) * a * a * dp * dp;
+        }
+    laplacian_norm_ = moment;
     const double interior = shepard(0, true);
     for (int k = 0;; ++k) {
       const double depth = (k + 0.5) * dp;
@@ -91,10 +112,41 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
   // symmetry of phi, no flow through it, and the sum keeps its full support. One whose image
   // lies outside (above the soil's surface) stands for the outside and is left out as missing.
   const K narrow(0.5 * env_.dp);
+  const bool drained = !drained_walls_.empty();
+  const double gamma_w = gamma_w_;
+  // With unsaturated materials the classifying pass also sets the walls' k_rel (flow_kr_ holds
+  // the soil's at the step's u).
+  double* kr = classify && unsaturated_ ? flow_kr_.data() : nullptr;
+  // With unsaturated materials a wall particle stands for the mirror image of the soil
+  // particle nearest its image (its ghost, flow_ghost_): it lends that particle's phi and
+  // k_rel, and prepare_pore_flow places it at the particle's reflection, so that every pair
+  // with a ghost has its mirrored twin with the same coefficient and the walls' fluxes cancel
+  // exactly: the flow conserves the water. (Interpolated at the fixed wall particles instead,
+  // the images of a column settling by 1e-4 of its height under rain took up 4-7 % of it.)
+  const bool ghosts = unsaturated_;
+  if (ghosts && classify) flow_ghost_.assign(n, no_ghost);
+  std::uint32_t* ghost = flow_ghost_.data();
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
     wall_phi[i] = 0;
     if (kind[i] != Kind::wall) continue;
+    if (ghosts && !classify) {
+      const std::uint32_t g = ghost[i];
+      if (g != no_ghost) {
+        double gx = 0;
+        for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * g + d];
+        wall_phi[i] = u[g] - rho_w * gx;
+      }
+      if (drained) {
+        double b[3] = {};
+        for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
+        const double head = drained_wall_head(b);
+        if (!std::isnan(head))
+          wall_phi[i] = g != no_ghost ? 2 * gamma_w * head - wall_phi[i] : gamma_w * head;
+      }
+      continue;
+    }
+    double nearest = 1e300;
     double sum_n = 0, sum_w = 0, phi_n = 0, phi_w = 0, shepard = 0;
     for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double wn, double w) {
       double gx = 0;
@@ -105,9 +157,40 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
       phi_n += wn * phi;
       phi_w += w * phi;
       shepard += m[j] / rho[j] * w;
+      if (ghosts) {
+        double r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          const double dx = image[D * i + d] - x[D * j + d];
+          r2 += dx * dx;
+        }
+        if (r2 < nearest) {
+          nearest = r2;
+          ghost[i] = j;
+        }
+      }
     });
     if (classify) inside[i] = shepard >= 0.5;
     if (sum_w > 0) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
+    if (ghosts) {
+      // The ghost's phi and k_rel (with the soil particle's own k_rel at a wall instead, the
+      // walls of a column under rain took up a fifth of the rain at a wetting front).
+      const std::uint32_t g = ghost[i];
+      if (g != no_ghost) {
+        double gx = 0;
+        for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * g + d];
+        wall_phi[i] = u[g] - rho_w * gx;
+      }
+      if (kr) kr[i] = g != no_ghost ? kr[g] : 0.0;
+    }
+    if (drained) {
+      // A drained wall holds phi_b = gamma_w H at its surface point, midway to the image: the
+      // wall particle lends the image's phi reflected through it, 2 phi_b - phi_image.
+      double b[3] = {};
+      for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
+      const double head = drained_wall_head(b);
+      if (!std::isnan(head))
+        wall_phi[i] = sum_w > 0 ? 2 * gamma_w * head - wall_phi[i] : gamma_w * head;
+    }
   }
 }
 
@@ -119,7 +202,6 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   // with one coefficient c_e per list entry. They are set once per step, and each flow
   // sub-step is then a sum over the lists with no kernel evaluated.
   constexpr int D = K::dimension;
-  wall_image_phi(ps, nl, kernel, true);
   const std::size_t n = ps.n_active();
   const double* x = ps.data(Field::position);
   const double* m = ps.data(Field::mass);
@@ -130,7 +212,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   double g2 = 0;
   for (int d = 0; d < D; ++d) g2 += env_.gravity[d] * env_.gravity[d];
   const double gamma_w = rho_w_ * std::sqrt(g2);
-  const double coefficient = k_f_ / (gamma_w > 0 ? gamma_w : rho_w_);
+  const double coefficient = k_f_ / ((gamma_w > 0 ? gamma_w : rho_w_) * laplacian_norm_);
   const double rho_w = rho_w_, eta2 = 0.01 * env_.h * env_.h, w0 = kernel.w(0.0);
   const double* gravity = env_.gravity.data();
   const bool drained = drained_surface_;
@@ -139,13 +221,36 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   const double least_depth = smallest_depth * env_.dp;
   const std::vector<double>& shares = drained_shepard_;
   const std::vector<double>& depths = drained_depth_;
-  const unsigned char* inside = wall_inside_.data();
   // Only saturated pores (u > 0) carry the flow: an unsaturated particle (u <= 0, the suction
   // of the mapped state, or a pore that took in air) keeps its u as in the undrained rule, its
   // conductivity taken as 0 (van Genuchten's k(S) falls by orders of magnitude past the air
   // entry), so the phreatic surface bounds the flow.
   const double* u = ps.data(Field::pore_pressure);
   auto conductivity = [&](std::size_t j) { return u[j] > 0 ? table[material[j]].k_h : 0.0; };
+  // An unsaturated material conducts k k_rel(psi) at every u. Between two of them the mean is
+  // harmonic in k (layers in series) and arithmetic in k_rel: a harmonic k_rel would take the
+  // dry side's k_rel_min across a wetting front, which then could not advance into dry soil.
+  const bool unsaturated = unsaturated_;
+  if (unsaturated) {
+    flow_kr_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const SoilMaterial& mi = table[material[i]];
+      flow_kr_[i] = kind[i] != Kind::fluid ? 0.0
+                    : mi.unsaturated       ? mi.retention.relative_conductivity(u[i] / gamma_w)
+                    : u[i] > 0             ? 1.0
+                                           : 0.0;
+    }
+  }
+  wall_image_phi(ps, nl, kernel, true);
+  const unsigned char* inside = wall_inside_.data();
+  const bool ghosts = unsaturated_;
+  const std::uint32_t* ghost = flow_ghost_.data();
+  const double* image = ps.data(Field::wall_image);
+  const double* mirror = ps.data(Field::wall_mirror);
+  const double* kr = flow_kr_.data();
+  const double rain = rainfall_ * k_f_ / laplacian_norm_;  // in the rate's units (K_f theta)
+  const double g_norm = std::sqrt(g2);
   flow_offset_.resize(n + 1);
   flow_offset_[0] = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -158,7 +263,8 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
-    const double k_i = conductivity(i);
+    const bool unsaturated_i = unsaturated && table[material[i]].unsaturated;
+    const double k_i = unsaturated ? table[material[i]].k_h * kr[i] : conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
     double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
@@ -169,20 +275,42 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const bool wall_j = kind[j] == Kind::wall;
       if (wall_j && !inside[j]) continue;  // beyond the surface: missing
       double dx[D], r2 = 0, gx = 0;
+      const std::uint32_t g = ghosts && wall_j ? ghost[j] : no_ghost;
+      if (g != no_ghost) {
+        // The ghost: the reflection b + M (x_g - b) of the soil particle g through the wall
+        // surface point b of wall particle j.
+        double b[D], xg[D];
+        for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * j + d] + image[D * j + d]);
+        for (int a = 0; a < D; ++a) {
+          xg[a] = b[a];
+          for (int c2 = 0; c2 < D; ++c2)
+            xg[a] += mirror[6 * j + voigt[a][c2]] * (x[D * g + c2] - b[c2]);
+        }
+        for (int d = 0; d < D; ++d) dx[d] = x[D * i + d] - xg[d];
+      } else {
+        for (int d = 0; d < D; ++d) dx[d] = x[D * i + d] - x[D * j + d];
+      }
       for (int d = 0; d < D; ++d) {
-        dx[d] = x[D * i + d] - x[D * j + d];
         r2 += dx[d] * dx[d];
         gx += gravity[d] * dx[d];
       }
       const double r = std::sqrt(r2);
-      const double V = m[j] / rho[j];
+      if (r >= kernel.support()) continue;  // a ghost beyond the support
+      const double V = g != no_ghost ? m[g] / rho[g] : m[j] / rho[j];
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
       shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
       double k_ij = k_i;
-      if (!wall_j) {
-        const double k_j = conductivity(j);
-        k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
+      if (wall_j && unsaturated_i) {
+        k_ij = table[material[i]].k_h * 0.5 * (kr[i] + kr[j]);
+      } else if (!wall_j) {
+        if (unsaturated_i && table[material[j]].unsaturated) {
+          const double ki = table[material[i]].k_h, kj = table[material[j]].k_h;
+          k_ij = 2.0 * ki * kj / (ki + kj) * 0.5 * (kr[i] + kr[j]);
+        } else {
+          const double k_j = unsaturated ? table[material[j]].k_h * kr[j] : conductivity(j);
+          k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
+        }
       }
       *c = coefficient * 2.0 * k_ij * w;  // <= 0
       diag += *c;
@@ -191,7 +319,21 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       constant += *c * -rho_w * (wall_j ? gxi : gx);
     }
     const double share = shepard * inv_interior;
-    if (drained && share < surface_share) {
+    // An unsaturated particle under the surface (u < u_s) meets air there: no water leaves,
+    // and rain comes in. The missing neighbours continue phi with the gradient of the Darcy
+    // flux r g^ through the surface, grad phi = -gamma_w r g^ / (k k_rel); their part of the
+    // sum is then 2 r (g^ . S1) (times K_f in the rate's units), whatever k, normalised on the
+    // lattice (laplacian_norm_); 0 where the surface faces sideways or down. A saturated
+    // particle there drains at u_s (a seepage face, or the ponding of rain the soil cannot
+    // take in).
+    const bool air_above = share < surface_share && u[i] < u_surface && (unsaturated_i || rain > 0);
+    if (air_above) {
+      if (rain > 0) {
+        double gs = 0;
+        for (int d = 0; d < D; ++d) gs += gravity[d] * S1[d];
+        constant += 2.0 * rain * std::max(0.0, gs / g_norm);
+      }
+    } else if (drained && share < surface_share) {
       // The depth below the surface from the lattice rows' Shepard sums: linear between two
       // rows, and towards 0 above the top row.
       double depth = depths.back();
@@ -256,6 +398,10 @@ void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
   const std::int32_t* kind = ps.kind();
   double a_max = 0;
   with_kernel(env_, [&](const auto& k) { a_max = prepare_pore_flow(ps, *flow_neighbours_, k); });
+  if (unsaturated_) {
+    advance_unsaturated_flow(ps, dt);
+    return;
+  }
   const long substeps = std::max(1L, static_cast<long>(std::ceil(dt * a_max / flow_courant)));
   const double dt_flow = dt / static_cast<double>(substeps);
   for (long k = 0; k < substeps; ++k) {
@@ -269,6 +415,62 @@ void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
       u[i] += du;
       for (int c = 0; c < 3; ++c) s[6 * i + c] -= du;
     }
+  }
+  flow_substeps_ += substeps;
+  flow_substeps_max_ = std::max(flow_substeps_max_, substeps);
+  ++flow_steps_;
+}
+
+void SoilModule::advance_unsaturated_flow(ParticleSet& ps, double dt) {
+  // An unsaturated particle advances its water content, d theta = rate dt / K_f, and takes the
+  // u of the new theta; its rate per Pa is then a_ii / (K_f C) with the capacity C = d theta /
+  // du, which changes with u: each sub-step is as long as the stiffest particle allows at the
+  // current u. The total stress takes the change of chi u (the effective stress stays).
+  const std::size_t n = ps.n_active();
+  double* u = ps.data(Field::pore_pressure);
+  double* s = ps.data(Field::stress);
+  const std::int32_t* kind = ps.kind();
+  const std::int32_t* material = ps.material();
+  const SoilMaterial* table = materials_.data();
+  const double k_f = k_f_;
+  flow_theta_.resize(n);
+  double* theta = flow_theta_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (kind[i] == Kind::fluid && table[material[i]].unsaturated)
+      theta[i] = water_content(table[material[i]], u[i]);
+  double remaining = dt;
+  long substeps = 0;
+  while (remaining > 0) {
+    double a_max = 0;
+#pragma omp parallel for schedule(static) reduction(max : a_max)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::fluid) continue;
+      const SoilMaterial& m = table[material[i]];
+      const double a = -flow_diag_[i] / (m.unsaturated ? k_f * water_capacity(m, u[i]) : 1.0);
+      a_max = std::max(a_max, a);
+    }
+    double step = a_max > 0 ? std::min(remaining, flow_courant / a_max) : remaining;
+    if (remaining - step <= 1e-9 * dt) step = remaining;
+    pore_flow_rates(ps, *flow_neighbours_, substeps == 0);
+    const double* rate = pore_rate_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] != Kind::fluid) continue;
+      const SoilMaterial& m = table[material[i]];
+      double change = step * rate[i];
+      if (m.unsaturated) {
+        theta[i] += change / k_f;
+        const double u_new = pore_pressure_at(m, theta[i], u[i]);
+        change = bishop_chi(m, u_new) * u_new - bishop_chi(m, u[i]) * u[i];
+        u[i] = u_new;
+      } else {
+        u[i] += change;
+      }
+      for (int c = 0; c < 3; ++c) s[6 * i + c] -= change;
+    }
+    remaining -= step;
+    ++substeps;
   }
   flow_substeps_ += substeps;
   flow_substeps_max_ = std::max(flow_substeps_max_, substeps);

@@ -9,6 +9,7 @@
 #include "fem_init/fem_stage.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
+#include "pipelines/verify/rainfall_column.h"
 #include "pipelines/verify/verification.h"
 
 namespace geohazard::pipelines {
@@ -141,9 +142,7 @@ int verify_fem_kozeny(const VerifyOptions& options) {
 /// the nodes / |psi(top)|; target 1 % on the finest level. Level k: 10 * 2^(k+1) cells high.
 int verify_fem_gardner(const VerifyOptions& options) {
   constexpr double K_s = 1e-5, r_in = 1e-6, alpha = 1, top = 10, target = 0.01;
-  auto exact = [&](double z) {
-    return std::log(r_in / K_s + (1 - r_in / K_s) * std::exp(-alpha * z)) / alpha;
-  };
+  auto exact = [&](double z) { return gardner_steady_head(z, r_in / K_s, alpha); };
   std::vector<std::vector<double>> rows;
   bool passed = false;
   for (int k = 0; k < options.levels; ++k) {

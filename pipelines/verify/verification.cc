@@ -32,6 +32,7 @@ int verify_fem_gardner(const VerifyOptions& options);
 int verify_terzaghi(const VerifyOptions& options);
 int verify_saturated_column(const VerifyOptions& options);
 int verify_pond_column(const VerifyOptions& options);
+int verify_rainfall_column(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -83,6 +84,9 @@ const std::vector<VerificationCase>& verification_cases() {
       {"pond-column", "two-phase soil: the loaded column under a pond of the load's depth "
        "(its drained top at the pond's pressure): u rises to the pond's hydrostatic pressure "
        "and sigma'_v returns to gamma' z", verify_pond_column},
+      {"rainfall-column", "two-phase soil, unsaturated: steady rain on a Gardner column above "
+       "a drained base; the pressure-head profile against the closed form and the FEM stage's "
+       "steady seepage", verify_rainfall_column},
   };
   return cases;
 }

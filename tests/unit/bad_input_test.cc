@@ -117,13 +117,14 @@ const std::vector<BadCase> cases = {
           {"sph.soil.dilation_angle", "friction angle"}),
     scene("soil_with_water", "soil_with_water.prm",
           {"geometry.fluid_materials", "no source fills the water body"}),
-    scene("bodies_overlap", "bodies_overlap.prm",
-          {"geometry.fluid", "block 1 (body soil) and geometry.fluid block 2 (body water) overlap"}),
+    scene(
+        "bodies_overlap", "bodies_overlap.prm",
+        {"geometry.fluid", "block 1 (body soil) and geometry.fluid block 2 (body water) overlap"}),
     scene("interaction_unknown_body", "interaction_unknown_body.prm",
           {"sph.interactions", "unknown body 'sand'"}),
     scene("probe_unknown_body", "probe_unknown_body.prm", {"probes.body", "no body 'pond'"}),
-    scene("soil_missing_stress_file", "soil_missing_stress_file.prm",
-          {"/nonexistent/stress.h5"}).cli(),
+    scene("soil_missing_stress_file", "soil_missing_stress_file.prm", {"/nonexistent/stress.h5"})
+        .cli(),
     scene("soil_poisson_out_of_range", "soil_poisson_out_of_range.prm",
           {"Line <22>", "poisson_ratio", "0.5"}),
     scene("unknown_output_field", "unknown_output_field.prm", {"Line <26>", "temperature"}),
@@ -147,6 +148,19 @@ const std::vector<BadCase> cases = {
           {"sph.soil.surface_pore_pressure", "drained_surface = true"})
         .with_args({"--set", "sph.soil.drained_surface=false", "--set",
                     "sph.soil.surface_pore_pressure=1e4"}),
+    scene("retention_n_not_above_one", "consolidating_column.prm",
+          {"sph.soil.g_n", "must exceed 1"})
+        .with_args({"--set", "sph.soil.retention=van_genuchten", "--set", "sph.soil.g_n=1"}),
+    scene("porosity_outside_0_1", "porosity_outside.prm", {"Line <17>", "porosity", "1.5"}),
+    scene("rainfall_without_retention", "consolidating_column.prm",
+          {"sph.soil.retention", "rainfall needs the retention law"})
+        .with_args({"--set", "sph.soil.rainfall=1e-6"}),
+    scene("drained_walls_box_incomplete", "consolidating_column.prm",
+          {"sph.soil.drained_walls", "0, 0, 1: head 0", "4 coordinates"})
+        .with_args({"--set", "sph.soil.drained_walls=0, 0, 1: head 0"}),
+    scene("drained_walls_no_head", "consolidating_column.prm",
+          {"sph.soil.drained_walls", "': head H'"})
+        .with_args({"--set", "sph.soil.drained_walls=0, 0, 1, 1: level 2"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),
@@ -173,7 +187,8 @@ const std::vector<BadCase> cases = {
     command("cell_grid_too_large", {"--set", "sph.dp=1e-5"},
             {"sph.dp", "neighbour-search grid", "cells, more than"}),
     // Wall lines and fluid polygons.
-    command("wall_line_crosses_itself", {"--set", "geometry.wall_lines=0.1,0.6, 0.9,0.9, 0.9,0.6, 0.1,0.9"},
+    command("wall_line_crosses_itself",
+            {"--set", "geometry.wall_lines=0.1,0.6, 0.9,0.9, 0.9,0.6, 0.1,0.9"},
             {"geometry.wall_lines", "polyline 1", "crosses itself"}),
     command("wall_line_odd_count", {"--set", "geometry.wall_lines=0,0.6, 1,0.6; 0,0.2, 1"},
             {"geometry.wall_lines", "polyline 2", "pairs of coordinates"}),

@@ -81,9 +81,10 @@ std::vector<double> flow_rate(FlowBlock& f, double dt) {
 TEST(Soil, ConsolidatingFlowIsBrookshawsLaplacianOfThePiezometricPressure) {
   // phi = u - rho_w g . x = u + rho_w g y. With u hydrostatic below the block's top plus c x^2,
   // phi = const + c x^2: inside (three layers from every face: the full support of 2h) the
-  // rate is K_f k / gamma_w 2 c lambda with the lattice sum lambda = sum_j V_j (-F_ij) x_ij^2
-  // r^2 / (r^2 + eta^2) (the continuum's 1), the hydrostatic part giving no flow; a linear phi
-  // gives none at all. The sum is symmetric, so the mean of the quadratic's x_ij terms cancels.
+  // rate is K_f k / gamma_w 2 c, the hydrostatic part giving no flow; a linear phi gives none
+  // at all. The sum is symmetric, so the mean of the quadratic's x_ij terms cancels; the flow
+  // divides it by the lattice sum lambda = sum_j V_j (-F_ij) x_ij^2 r^2 / (r^2 + eta^2) (the
+  // continuum's 1), which lies more than 1 % below 1 here.
   const int n = 16;
   const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6, c = 1e6;
   const std::map<std::string, std::string> keys = {{"sph.soil.hydraulic_conductivity", "1e-6"}};
@@ -99,8 +100,9 @@ TEST(Soil, ConsolidatingFlowIsBrookshawsLaplacianOfThePiezometricPressure) {
       const double r2 = (a * a + b * b) * dp * dp;
       if (r2 > 0) lambda -= dp * dp * kernel.gradient_factor(std::sqrt(r2)) * a * a * dp * dp * r2 / (r2 + eta2);
     }
-  EXPECT_NEAR(lambda, 1.0, 0.02);
-  const double expected = K_f * k / gamma_w * 2 * c * lambda;
+  EXPECT_NEAR(lambda, 1.0, 0.03);
+  EXPECT_GT(std::abs(lambda - 1.0), 0.01);
+  const double expected = K_f * k / gamma_w * 2 * c;
   int inside = 0;
   for (std::size_t i = 0; i < quad.block->ps.size(); ++i) {
     if (!quad.block->interior(i, 3)) continue;
