@@ -59,6 +59,9 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
     throw core::InputError(scene_file_, "sph.soil.materials",
                            "several moving materials need one SPH soil material each: list them "
                            "here (sph.soil.materials = " + prm.text("coupling.moving") + ")");
+  // A consolidating runout after a steady seepage carries the FEM materials' hydraulics too.
+  const bool flow = prm.text("sph.soil.pore_pressure") == "consolidating" &&
+                    fem.pore_pressure == fem_init::PorePressureModel::seepage;
   for (const auto& m : fem.materials) {
     if (std::find(moving_.begin(), moving_.end(), m.name) == moving_.end()) continue;
     auto& law = laws_[m.name];
@@ -75,6 +78,18 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
     law["density"] = number(m.rho);
     law["youngs_modulus"] = number(m.E);
     law["poisson_ratio"] = number(m.nu);
+    if (flow) {
+      // The runout's pore water flows with the soil the FEM seepage solved: its conductivity
+      // (the geometric mean of k_h and k_v, the isotropic k of the same discharge through a
+      // square; the SPH flow is isotropic) and its retention law.
+      law["hydraulic_conductivity"] = number(std::sqrt(m.k_h * m.k_v));
+      const materials::Retention& r = m.retention;
+      law["retention"] = r.law == materials::RetentionLaw::gardner ? "gardner" : "van_genuchten";
+      law["g_a"] = number(r.g_a);
+      law["g_n"] = number(r.g_n);
+      law["g_l"] = number(r.g_l);
+      law["k_rel_min"] = number(r.k_rel_min);
+    }
     if (!m.plastic()) continue;
     const bool dp = m.model == fem_init::ConstitutiveModel::drucker_prager;
     law["model"] = dp ? "drucker_prager" : "mohr_coulomb";

@@ -583,8 +583,9 @@ void SoilModule::initialize(ParticleSet& ps) {
                     " Pa and with the Darcy flow of the pore water (walls " +
                     (drained_walls_.empty()
                          ? std::string("impermeable")
-                         : std::to_string(drained_walls_.size()) +
-                               " boxes of them drained at a head, the others impermeable") +
+                         : "impermeable but in " + std::to_string(drained_walls_.size()) +
+                               (drained_walls_.size() == 1 ? " box" : " boxes") +
+                               " drained at a head (drained_walls)") +
                     ", the free surface " +
                     (!drained_surface_ ? std::string("impermeable")
                      : surface_pore_pressure_ > 0

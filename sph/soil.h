@@ -238,8 +238,8 @@ class SoilModule : public Module {
   std::vector<DrainedWall> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
   std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]
-  /// Per wall particle, with unsaturated materials: the soil particle nearest its image, whose
-  /// reflection it stands for in the flow (soil_pore_flow.cc), or 0xffffffff.
+  /// Per wall particle: the soil particle nearest its image, whose reflection it stands for in
+  /// the flow (soil_pore_flow.cc), or 0xffffffff.
   std::vector<std::uint32_t> flow_ghost_;
   const NeighbourList* flow_neighbours_ = nullptr;  ///< the step's list (configuration_rates)
   long flow_substeps_ = 0;       ///< flow sub-steps, all steps

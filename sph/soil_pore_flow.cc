@@ -7,16 +7,18 @@
 // of Brookshaw (1985) and Cleary & Monaghan (1999):
 //   div(k grad phi)_i = sum_j V_j 2 k_ij (phi_i - phi_j) F_ij r^2 / (r^2 + eta^2) / lambda,
 // lambda the sum's second moment on the lattice (calibrate_drained_surface),
-// F_ij = (1/r) dW/dr, k_ij the harmonic mean. Walls are impermeable: a wall particle holds the
-// phi of its mirror image in the soil, so that the wall is a plane of symmetry of phi (leaving
-// the walls out of the sum instead halves the curvature the sum sees next to them: the column
-// then drains as one about a spacing longer). A drained free surface: the neighbours missing beyond
-// it hold u continued linearly through 0 at the surface, u_j = u_i (x_ij . n + d) / d with n the
-// outward normal and d the depth of particle i below the surface. Their part of the sum needs only
-// the first moment of the missing support, which is minus that of the present one (S1 = sum_present
-// w_ij x_ij, the full support's being 0): 2 k_i (-u_i |S1| / d + rho_w g . S1). It vanishes for a
-// hydrostatic u = rho_w g d with the water table at the surface. The depth d comes from the
-// particle's Shepard sum, against that of the rows of a regular lattice below a flat surface.
+// F_ij = (1/r) dW/dr, k_ij the harmonic mean. Walls are impermeable: a wall particle stands for
+// the reflection of the soil particle nearest its mirror image (a ghost, with that particle's
+// phi and k), so that the wall is a plane of symmetry of phi and the ghosts' fluxes cancel
+// (leaving the walls out of the sum instead halves the curvature the sum sees next to them:
+// the column then drains as one about a spacing longer). A drained free surface: the neighbours
+// missing beyond it hold u continued linearly through 0 at the surface, u_j = u_i (x_ij . n + d) /
+// d with n the outward normal and d the depth of particle i below the surface. Their part of the
+// sum needs only the first moment of the missing support, which is minus that of the present one
+// (S1 = sum_present w_ij x_ij, the full support's being 0): 2 k_i (-u_i |S1| / d + rho_w g . S1).
+// It vanishes for a hydrostatic u = rho_w g d with the water table at the surface. The depth d
+// comes from the particle's Shepard sum, against that of the rows of a regular lattice below a flat
+// surface.
 #include <algorithm>
 #include <cmath>
 
@@ -103,61 +105,36 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
   const double* gravity = env_.gravity.data();
   const double rho_w = rho_w_;
   wall_phi_.resize(n);
-  if (classify) wall_inside_.assign(n, 0);
+  if (classify) {
+    wall_inside_.assign(n, 0);
+    flow_ghost_.assign(n, no_ghost);
+  }
   double* wall_phi = wall_phi_.data();
   unsigned char* inside = wall_inside_.data();
-  // A wall particle whose mirror image lies inside the soil (a Shepard sum of at least 1/2 there)
-  // lends the image's phi (over the soil within one spacing of the image, as the slip walls'
-  // image velocity, or the full support if none is that close): the wall is a plane of
-  // symmetry of phi, no flow through it, and the sum keeps its full support. One whose image
-  // lies outside (above the soil's surface) stands for the outside and is left out as missing.
-  const K narrow(0.5 * env_.dp);
+  std::uint32_t* ghost = flow_ghost_.data();
+  // A wall particle whose mirror image lies inside the soil (a Shepard sum of at least 1/2
+  // there) stands for the reflection of the soil particle nearest its image (its ghost): it
+  // lends that particle's phi (and k_rel), and prepare_pore_flow places it at the particle's
+  // reflection. The wall is then a plane of symmetry of phi, the sum keeps its full support,
+  // and every pair with a ghost has its mirrored twin with the same coefficient, so the walls'
+  // fluxes cancel exactly: the flow conserves the water. (The first version interpolated phi
+  // at the fixed images, as the slip walls' image velocity: a column settling by 1e-4 of its
+  // height under rain then lost 4-7 % of it into its side walls.) One whose image lies outside
+  // (above the soil's surface) stands for the outside and is left out as missing. The ghosts
+  // are found in the classifying pass, once per step.
   const bool drained = !drained_walls_.empty();
   const double gamma_w = gamma_w_;
   // With unsaturated materials the classifying pass also sets the walls' k_rel (flow_kr_ holds
   // the soil's at the step's u).
   double* kr = classify && unsaturated_ ? flow_kr_.data() : nullptr;
-  // With unsaturated materials a wall particle stands for the mirror image of the soil
-  // particle nearest its image (its ghost, flow_ghost_): it lends that particle's phi and
-  // k_rel, and prepare_pore_flow places it at the particle's reflection, so that every pair
-  // with a ghost has its mirrored twin with the same coefficient and the walls' fluxes cancel
-  // exactly: the flow conserves the water. (Interpolated at the fixed wall particles instead,
-  // the images of a column settling by 1e-4 of its height under rain took up 4-7 % of it.)
-  const bool ghosts = unsaturated_;
-  if (ghosts && classify) flow_ghost_.assign(n, no_ghost);
-  std::uint32_t* ghost = flow_ghost_.data();
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
     wall_phi[i] = 0;
     if (kind[i] != Kind::wall) continue;
-    if (ghosts && !classify) {
-      const std::uint32_t g = ghost[i];
-      if (g != no_ghost) {
-        double gx = 0;
-        for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * g + d];
-        wall_phi[i] = u[g] - rho_w * gx;
-      }
-      if (drained) {
-        double b[3] = {};
-        for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
-        const double head = drained_wall_head(b);
-        if (!std::isnan(head))
-          wall_phi[i] = g != no_ghost ? 2 * gamma_w * head - wall_phi[i] : gamma_w * head;
-      }
-      continue;
-    }
-    double nearest = 1e300;
-    double sum_n = 0, sum_w = 0, phi_n = 0, phi_w = 0, shepard = 0;
-    for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double wn, double w) {
-      double gx = 0;
-      for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * j + d];
-      const double phi = u[j] - rho_w * gx;
-      sum_n += wn;
-      sum_w += w;
-      phi_n += wn * phi;
-      phi_w += w * phi;
-      shepard += m[j] / rho[j] * w;
-      if (ghosts) {
+    if (classify) {
+      double nearest = 1e300, shepard = 0;
+      for_image_soil(nl, i, image, x, kernel, kernel, [&](std::uint32_t j, double, double w) {
+        shepard += m[j] / rho[j] * w;
         double r2 = 0;
         for (int d = 0; d < D; ++d) {
           const double dx = image[D * i + d] - x[D * j + d];
@@ -167,29 +144,22 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
           nearest = r2;
           ghost[i] = j;
         }
-      }
-    });
-    if (classify) inside[i] = shepard >= 0.5;
-    if (sum_w > 0) wall_phi[i] = sum_n > 0 ? phi_n / sum_n : phi_w / sum_w;
-    if (ghosts) {
-      // The ghost's phi and k_rel (with the soil particle's own k_rel at a wall instead, the
-      // walls of a column under rain took up a fifth of the rain at a wetting front).
-      const std::uint32_t g = ghost[i];
-      if (g != no_ghost) {
-        double gx = 0;
-        for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * g + d];
-        wall_phi[i] = u[g] - rho_w * gx;
-      }
-      if (kr) kr[i] = g != no_ghost ? kr[g] : 0.0;
+      });
+      inside[i] = shepard >= 0.5;
     }
+    const std::uint32_t g = ghost[i];
+    if (g == no_ghost) continue;
+    double gx = 0;
+    for (int d = 0; d < D; ++d) gx += gravity[d] * x[D * g + d];
+    wall_phi[i] = u[g] - rho_w * gx;
+    if (kr) kr[i] = kr[g];
     if (drained) {
       // A drained wall holds phi_b = gamma_w H at its surface point, midway to the image: the
-      // wall particle lends the image's phi reflected through it, 2 phi_b - phi_image.
+      // wall particle lends the ghost's phi reflected through it, 2 phi_b - phi_g.
       double b[3] = {};
       for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
       const double head = drained_wall_head(b);
-      if (!std::isnan(head))
-        wall_phi[i] = sum_w > 0 ? 2 * gamma_w * head - wall_phi[i] : gamma_w * head;
+      if (!std::isnan(head)) wall_phi[i] = 2 * gamma_w * head - wall_phi[i];
     }
   }
 }
@@ -244,7 +214,6 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   }
   wall_image_phi(ps, nl, kernel, true);
   const unsigned char* inside = wall_inside_.data();
-  const bool ghosts = unsaturated_;
   const std::uint32_t* ghost = flow_ghost_.data();
   const double* image = ps.data(Field::wall_image);
   const double* mirror = ps.data(Field::wall_mirror);
@@ -275,7 +244,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const bool wall_j = kind[j] == Kind::wall;
       if (wall_j && !inside[j]) continue;  // beyond the surface: missing
       double dx[D], r2 = 0, gx = 0;
-      const std::uint32_t g = ghosts && wall_j ? ghost[j] : no_ghost;
+      const std::uint32_t g = wall_j ? ghost[j] : no_ghost;
       if (g != no_ghost) {
         // The ghost: the reflection b + M (x_g - b) of the soil particle g through the wall
         // surface point b of wall particle j.
@@ -300,15 +269,15 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
       shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
+      // A ghost pair takes the conductivity its mirrored twin in the soil takes.
       double k_ij = k_i;
-      if (wall_j && unsaturated_i) {
-        k_ij = table[material[i]].k_h * 0.5 * (kr[i] + kr[j]);
-      } else if (!wall_j) {
-        if (unsaturated_i && table[material[j]].unsaturated) {
-          const double ki = table[material[i]].k_h, kj = table[material[j]].k_h;
-          k_ij = 2.0 * ki * kj / (ki + kj) * 0.5 * (kr[i] + kr[j]);
+      const std::uint32_t jk = g != no_ghost ? g : j;
+      if (!wall_j || g != no_ghost) {
+        if (unsaturated_i && table[material[jk]].unsaturated) {
+          const double ki = table[material[i]].k_h, kj = table[material[jk]].k_h;
+          k_ij = 2.0 * ki * kj / (ki + kj) * 0.5 * (kr[i] + kr[jk]);
         } else {
-          const double k_j = unsaturated ? table[material[j]].k_h * kr[j] : conductivity(j);
+          const double k_j = unsaturated ? table[material[jk]].k_h * kr[jk] : conductivity(jk);
           k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
         }
       }

@@ -142,6 +142,28 @@ TEST(CouplingScene, BadStagesAndKeysNameTheKey) {
   EXPECT_NE(mapped.coupling_stage(), nullptr);
 }
 
+TEST(CouplingScene, AConsolidatingRunoutTakesTheHydraulicsOfTheFemSeepage) {
+  // The ash pond's FEM stage solves a steady seepage with each material's k_h, k_v and
+  // retention law: a consolidating runout carries them to its SPH materials (k the geometric
+  // mean, the ash's 1e-6 and 5e-7 m/s giving 7.07e-7 m/s), an undrained one does not, and a
+  // conflicting key names itself.
+  const std::string scene = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/ash-pond.prm";
+  pipelines::Scene flowing(scene, {"sph.soil.pore_pressure=consolidating"});
+  const auto& prm = flowing.parameters();
+  EXPECT_NEAR(prm.real("sph.soil.ash.hydraulic_conductivity"), std::sqrt(1e-6 * 5e-7), 1e-18);
+  EXPECT_EQ(prm.text("sph.soil.ash.retention"), "van_genuchten");
+  EXPECT_EQ(prm.real("sph.soil.ash.g_a"), 2.0);
+  EXPECT_EQ(prm.real("sph.soil.starter_dyke.g_n"), 2.5);
+  EXPECT_EQ(prm.real("sph.soil.raise_dyke.hydraulic_conductivity"), 1e-5);
+  pipelines::Scene trapped(scene, {});
+  EXPECT_EQ(trapped.parameters().text("sph.soil.ash.retention"), "none");
+  const std::string m = geohazard::testing_support::input_error_message([&] {
+    pipelines::Scene s(scene, {"sph.soil.pore_pressure=consolidating",
+                               "sph.soil.ash.hydraulic_conductivity=1e-3"});
+  });
+  EXPECT_NE(m.find("sph.soil.ash.hydraulic_conductivity"), std::string::npos) << m;
+}
+
 namespace {
 /// Unit squares [x, x+1] x [y, y+1] of the given materials, corners counter-clockwise.
 fem_init::FemState squares(const std::vector<std::array<int, 3>>& cells) {

@@ -29,7 +29,7 @@ TEST(Terzaghi, ALoadedColumnConsolidatesAsTerzaghisSeriesWithItsFlowSubStepped) 
   for (const TerzaghiLevel* l : {&coarse, &fine}) {
     ASSERT_EQ(l->tv.size(), 4u);
     // The target for the isochrones: within 3 % of u0 at z/H = 0.25, 0.5, 0.75, 1 and
-    // T_v = 0.1, 0.2, 0.5, 1 (measured 1.6 and 1.7 %).
+    // T_v = 0.1, 0.2, 0.5, 1 (measured 1.34 and 0.80 %).
     EXPECT_LT(l->isochrone_error, 0.03);
     // The degree of consolidation rises with T_v towards 1, from either measure.
     for (std::size_t k = 1; k < l->tv.size(); ++k) {
@@ -42,12 +42,12 @@ TEST(Terzaghi, ALoadedColumnConsolidatesAsTerzaghisSeriesWithItsFlowSubStepped) 
   // dp = H/25, two at H/50 (the flow's limit falls with dp^2, the mechanical step with dp).
   EXPECT_GE(coarse.flow_substeps_max, 1.0);
   EXPECT_GE(fine.flow_substeps_max, 2.0);
-  // The target for U(T_v), 2 %, from the pore pressure at dp = H/50 (measured 1.82 %;
+  // The target for U(T_v), 2 %, from the pore pressure at dp = H/50 (measured 1.50 %;
   // 2.6 % before the flow's Laplacian was normalised on the lattice, which had slowed c_v by
-  // 1.5 %). From the settlement 2.15 % (its T_v = 0.1 point; 0.86 % at H/100): the column's
-  // own equilibrium on the SPH lattice compresses it undrained by about 5e-7 in its first
-  // 0.2 s, an offset that does not fall with dp. Bounded here at 3 %, so that a worse flow
-  // fails.
+  // 1.5 %, and the walls became ghosts that conserve the water). From the settlement 2.46 %
+  // (its T_v = 0.1 point; 1.47 % at H/100): the column's own equilibrium on the SPH lattice
+  // compresses it undrained by about 5e-7 in its first 0.2 s, an offset that does not fall
+  // with dp. Bounded here at 3 %, so that a worse flow fails.
   EXPECT_LT(fine.degree_error, 0.02);
   EXPECT_LT(fine.settlement_error, 0.03);
 }
