@@ -84,6 +84,7 @@ void SphStage::fill_bodies(const std::vector<std::string>& names) {
     for (Field f : b.module->fields()) b.particles.require(f);
     if (b.particles.has(Field::wall_mirror) || b.particles.has(Field::wall_image))
       fill_wall_fields(geometry_, b.particles);
+    b.module->check_particles(b.particles);
     std::size_t n_fluid = 0;
     for (std::size_t i = 0; i < b.particles.size(); ++i)
       n_fluid += b.particles.kind()[i] == Kind::fluid;

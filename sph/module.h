@@ -78,6 +78,9 @@ class Module {
   virtual double speed_limit() const = 0;
   /// Bytes of the module's own per-particle work arrays (beyond the particle fields).
   virtual std::size_t bytes() const { return 0; }
+  /// Checks the module's keys against its filled particles (with their wall fields) before the
+  /// run writes anything; throws InputError naming the key.
+  virtual void check_particles(const ParticleSet& /*particles*/) const {}
   /// Materials in the module's table: a particle's material index must lie below this.
   virtual int n_materials() const { return 1; }
 };

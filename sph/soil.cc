@@ -26,7 +26,7 @@ const std::vector<std::string> material_keys = {
     "residual_cohesion", "residual_friction_angle", "softening_strain",    "tension_cutoff",
     "dp_match",          "k0",                      "wall_friction_angle", "hydraulic_conductivity",
     "retention",         "porosity",                "g_a",                 "g_n",
-    "g_l",               "residual_saturation",     "k_rel_min"};
+    "g_l",               "residual_saturation",     "k_rel_min",           "kozeny_carman"};
 // clang-format on
 
 materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
@@ -116,6 +116,8 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                            "apex c' cot(phi'); leave the key at -1 or use model = drucker_prager");
   m.c_p = m.law.elasticity().p_wave_speed(rho0);
   if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
+  m.porosity = prm.real(sec + ".porosity");
+  m.kozeny_carman = prm.boolean(sec + ".kozeny_carman");
   const std::string retention = prm.text(sec + ".retention");
   if (retention != "none") {
     m.unsaturated = true;
@@ -126,7 +128,6 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
     m.retention.g_l = prm.real(sec + ".g_l");
     m.retention.s_res = prm.real(sec + ".residual_saturation");
     m.retention.k_rel_min = prm.real(sec + ".k_rel_min");
-    m.porosity = prm.real(sec + ".porosity");
     if (m.retention.law == materials::RetentionLaw::van_genuchten && m.retention.g_n <= 1)
       throw core::InputError(file, sec + ".g_n",
                              "van Genuchten's n must exceed 1 (the retention curve needs "
@@ -295,7 +296,13 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
                   "the volume change of the skeleton), and Bishop's effective stress sigma' = "
                   "sigma + S u I");
   s.add_real(section, "porosity", 0.4, 1e-3, 0.999, "-",
-             "porosity n of a soil with a retention law: its water content is n S");
+             "porosity n_0 of the initial state: the water content n S of a soil with a "
+             "retention law, and the reference of kozeny_carman");
+  s.add_bool(section, "kozeny_carman", false,
+             "pore_pressure = consolidating: the conductivity follows the porosity of each "
+             "particle's current volume, n = 1 - (1 - n_0) rho / rho_0 (incompressible grains), "
+             "by Kozeny-Carman, k = k_0 [n^3 / (1 - n)^2] / [n_0^3 / (1 - n_0)^2]: a dilating "
+             "shear band drains faster, a compacting layer slower");
   s.add_real(section, "g_a", 1, 1e-6, 1e6, "1/m",
              "retention: van Genuchten's (PLAXIS) g_a, the inverse of the air-entry head, or "
              "Gardner's alpha");
@@ -470,7 +477,10 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
     for (double g : env_.gravity) g2 += g * g;
     gamma_w_ = g2 > 0 ? rho_w_ * std::sqrt(g2) : rho_w_;
   }
-  for (const SoilMaterial& m : materials_) unsaturated_ = unsaturated_ || m.unsaturated;
+  for (const SoilMaterial& m : materials_) {
+    unsaturated_ = unsaturated_ || m.unsaturated;
+    kozeny_carman_ = kozeny_carman_ || m.kozeny_carman;
+  }
   unsaturated_ =
       unsaturated_ && (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating);
   rainfall_ = prm.real("sph.soil.rainfall");
@@ -822,6 +832,13 @@ nlohmann::json SoilModule::report() const {
             {"k_rel_min", r.k_rel_min}};
       }
       out["retention, by material (Bishop's chi = S)"] = laws;
+    }
+    if (kozeny_carman_) {
+      nlohmann::json kc = nlohmann::json::object();
+      for (const auto& m : materials_)
+        kc[m.name] = m.kozeny_carman ? nlohmann::json({{"porosity n_0", m.porosity}})
+                                     : nlohmann::json("off");
+      out["kozeny_carman, by material"] = kc;
     }
     if (rainfall_ > 0) out["rainfall r [m/s]"] = rainfall_;
     if (!drained_walls_.empty()) {

@@ -46,7 +46,9 @@ struct SoilMaterial {
   /// pressure head psi = u / gamma_w (pore_pressure = consolidating).
   bool unsaturated = false;
   materials::Retention retention;
-  double porosity = 0.4;  ///< n [-] (the water content n S of an unsaturated material)
+  double porosity = 0.4;  ///< n_0 [-] (the water content n S of an unsaturated material)
+  /// sph.soil.kozeny_carman: k follows the porosity of the particle's current volume.
+  bool kozeny_carman = false;
 };
 
 class SoilModule : public Module {
@@ -81,6 +83,9 @@ class SoilModule : public Module {
   nlohmann::json report() const override;
   double speed_limit() const override { return c_p_; }
   std::size_t bytes() const override;
+  /// Throws InputError naming sph.soil.drained_walls for a box that holds the surface point of
+  /// no wall particle (a drained boundary on no particle).
+  void check_particles(const ParticleSet& particles) const override;
 
   int n_materials() const override { return static_cast<int>(materials_.size()); }
   InitialStress initial_stress() const { return initial_stress_; }
@@ -238,6 +243,8 @@ class SoilModule : public Module {
   std::vector<DrainedWall> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
   std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]
+  bool kozeny_carman_ = false;      ///< a material's k follows its porosity (Kozeny-Carman)
+  std::vector<double> flow_ks_;     ///< saturated k of each particle at the step's volume [m/s]
   /// Per wall particle: the soil particle nearest its image, whose reflection it stands for in
   /// the flow (soil_pore_flow.cc), or 0xffffffff.
   std::vector<std::uint32_t> flow_ghost_;

@@ -196,7 +196,27 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   // conductivity taken as 0 (van Genuchten's k(S) falls by orders of magnitude past the air
   // entry), so the phreatic surface bounds the flow.
   const double* u = ps.data(Field::pore_pressure);
-  auto conductivity = [&](std::size_t j) { return u[j] > 0 ? table[material[j]].k_h : 0.0; };
+  // The saturated conductivity of each particle: its material's k, or with kozeny_carman that
+  // of its current porosity n = 1 - (1 - n_0) rho / rho_0 (incompressible grains: the
+  // particle's volume is m / rho), k = k_0 [n^3 / (1 - n)^2] / [n_0^3 / (1 - n_0)^2].
+  const double* ks = nullptr;
+  if (kozeny_carman_) {
+    flow_ks_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const SoilMaterial& mi = table[material[i]];
+      double k = mi.k_h;
+      if (mi.kozeny_carman && kind[i] == Kind::fluid) {
+        const double n0 = mi.porosity;
+        const double ni = std::clamp(1.0 - (1.0 - n0) * rho[i] / mi.rho0, 1e-3, 0.999);
+        k *= ni * ni * ni / ((1 - ni) * (1 - ni)) * (1 - n0) * (1 - n0) / (n0 * n0 * n0);
+      }
+      flow_ks_[i] = k;
+    }
+    ks = flow_ks_.data();
+  }
+  auto saturated_k = [&](std::size_t j) { return ks ? ks[j] : table[material[j]].k_h; };
+  auto conductivity = [&](std::size_t j) { return u[j] > 0 ? saturated_k(j) : 0.0; };
   // An unsaturated material conducts k k_rel(psi) at every u. Between two of them the mean is
   // harmonic in k (layers in series) and arithmetic in k_rel: a harmonic k_rel would take the
   // dry side's k_rel_min across a wetting front, which then could not advance into dry soil.
@@ -233,7 +253,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
     const bool unsaturated_i = unsaturated && table[material[i]].unsaturated;
-    const double k_i = unsaturated ? table[material[i]].k_h * kr[i] : conductivity(i);
+    const double k_i = unsaturated ? saturated_k(i) * kr[i] : conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
     double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
@@ -274,10 +294,10 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const std::uint32_t jk = g != no_ghost ? g : j;
       if (!wall_j || g != no_ghost) {
         if (unsaturated_i && table[material[jk]].unsaturated) {
-          const double ki = table[material[i]].k_h, kj = table[material[jk]].k_h;
+          const double ki = saturated_k(i), kj = saturated_k(jk);
           k_ij = 2.0 * ki * kj / (ki + kj) * 0.5 * (kr[i] + kr[jk]);
         } else {
-          const double k_j = unsaturated ? table[material[jk]].k_h * kr[jk] : conductivity(jk);
+          const double k_j = unsaturated ? saturated_k(jk) * kr[jk] : conductivity(jk);
           k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
         }
       }

@@ -111,6 +111,36 @@ void SoilModule::read_drained_walls(const core::Parameters& prm) {
                            "pore_pressure = consolidating");
 }
 
+void SoilModule::check_particles(const ParticleSet& ps) const {
+  if (drained_walls_.empty()) return;
+  const int D = env_.dim;
+  const double* x = ps.data(Field::position);
+  const double* image = ps.has(Field::wall_image) ? ps.data(Field::wall_image) : nullptr;
+  for (std::size_t k = 0; k < drained_walls_.size(); ++k) {
+    const DrainedWall& w = drained_walls_[k];
+    std::size_t held = 0;
+    for (std::size_t i = 0; image && i < ps.size(); ++i) {
+      if (ps.kind()[i] != Kind::wall) continue;
+      bool in = true;
+      for (int d = 0; d < D; ++d) {
+        const double b = 0.5 * (x[D * i + d] + image[D * i + d]);
+        in = in && b >= w.lo[d] && b <= w.hi[d];
+      }
+      held += in ? 1 : 0;
+    }
+    if (held == 0) {
+      std::ostringstream m;
+      m << "box " << k + 1 << " (";
+      for (int d = 0; d < D; ++d) m << (d ? ", " : "") << w.lo[d];
+      for (int d = 0; d < D; ++d) m << ", " << w.hi[d];
+      m << ": head " << w.head
+        << ") holds the wall surface of no wall particle: it would drain nothing (the wall "
+           "surface lies midway between a wall particle and its mirror image)";
+      throw core::InputError(source_file_, "sph.soil.drained_walls", m.str());
+    }
+  }
+}
+
 double SoilModule::drained_wall_head(const double* b) const {
   const int D = env_.dim;
   for (const DrainedWall& w : drained_walls_) {

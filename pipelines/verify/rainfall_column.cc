@@ -25,6 +25,8 @@ constexpr double target = 0.02;
 /// this last part of the run [s].
 constexpr double settle_window = 2.0;
 constexpr double steady_target = 1e-3;
+/// The run's end with van Genuchten's soil [s] (the scene's 15 s for Gardner's).
+constexpr double van_genuchten_end_time = 45;
 
 /// psi = u / gamma_w and z of every soil particle.
 struct Profile {
@@ -49,15 +51,32 @@ double gardner_steady_head(double z, double rain_over_k, double alpha) {
   return std::log(rain_over_k + (1 - rain_over_k) * std::exp(-alpha * z)) / alpha;
 }
 
-std::vector<double> rainfall_column_fem_heads(const VerifyOptions& options) {
-  const FemCaseRun run =
-      run_fem_case(options, "gardner-column.prm", {"fem.refinements=3"}, "rainfall-column-fem");
+namespace {
+/// van Genuchten's soil in both stages: g_a = 1 1/m, g_n = 2, g_l = 0.5 (the defaults).
+const char* const fem_van_genuchten =
+    "fem.materials=soil: rho = 2000, E = 3e7, nu = 0.3, k_h = 1e-5, k_v = 1e-5, hydraulic = "
+    "van_genuchten, g_a = 1, g_n = 2, g_l = 0.5, k_rel_min = 1e-9";
+const std::vector<std::string> sph_van_genuchten = {
+    "sph.soil.retention=van_genuchten", "sph.soil.g_a=1", "sph.soil.g_n=2", "sph.soil.g_l=0.5"};
+const char* soil_name(RainfallSoil soil) {
+  return soil == RainfallSoil::gardner ? "" : "-van-genuchten";
+}
+}  // namespace
+
+std::vector<double> rainfall_column_fem_heads(const VerifyOptions& options, RainfallSoil soil) {
+  std::vector<std::string> overrides = {"fem.refinements=3"};
+  if (soil == RainfallSoil::van_genuchten) overrides.push_back(fem_van_genuchten);
+  const FemCaseRun run = run_fem_case(options, "gardner-column.prm", overrides,
+                                      std::string("rainfall-column-fem") + soil_name(soil));
   return run.scene->fem_stage()->nodal_heads();
 }
 
 RainfallColumnLevel run_rainfall_column_level(const VerifyOptions& options, int level,
-                                              const std::vector<double>& fem_heads) {
-  const std::string name = "rainfall-column-level" + std::to_string(level);
+                                              const std::vector<double>& fem_heads,
+                                              RainfallSoil soil) {
+  const std::string name =
+      std::string("rainfall-column") + soil_name(soil) + "-level" + std::to_string(level);
+  const bool closed_form = soil == RainfallSoil::gardner;
   const std::string scene_file = options.scenes_dir + "/rainfall-column.prm";
   const double dp = 0.25 / std::pow(2.0, level);
   double end_time = 0, rain_over_k = 0, alpha = 0, gamma_w = 0;
@@ -83,24 +102,34 @@ RainfallColumnLevel run_rainfall_column_level(const VerifyOptions& options, int 
   }
 
   Profile before;
+  std::vector<std::string> overrides = {setting("sph.dp", dp),
+                                        "output.fields=velocity, stress, pore_pressure, id"};
+  if (!closed_form) {
+    // Its wet state holds more water (S from 0.32 to 0.75 at mid-height, against Gardner's
+    // e^-5 to 0.1): the wetting front, r / (n dS), takes about three times as long.
+    end_time = van_genuchten_end_time;
+    overrides.push_back(setting("sph.end_time", end_time));
+    overrides.insert(overrides.end(), sph_van_genuchten.begin(), sph_van_genuchten.end());
+  }
   const CaseRun run =
-      run_case(options, scene_file,
-               {setting("sph.dp", dp), "output.fields=velocity, stress, pore_pressure, id"}, name,
-               {end_time - settle_window},
+      run_case(options, scene_file, overrides, name, {end_time - settle_window},
                [&](double, const sph::ParticleSet& ps) { before = profile(ps, gamma_w); });
   const Profile after = profile(run.scene->sph_stage()->particles(0), gamma_w);
   RainfallColumnLevel out;
   double top = -1e300;
   for (double z : after.z) top = std::max(top, z);
-  out.psi_top_exact = gardner_steady_head(top, rain_over_k, alpha);
+  out.psi_top_exact =
+      closed_form ? gardner_steady_head(top, rain_over_k, alpha) : interpolate(fem_z, fem_psi, top);
   const double scale = std::abs(out.psi_top_exact);
   double error = 0, fem = 0, top_sum = 0;
   int top_count = 0;
   for (std::size_t i = 0; i < after.z.size(); ++i) {
     const double z = after.z[i], psi = after.psi[i];
-    error = std::max(error, std::abs(psi - gardner_steady_head(z, rain_over_k, alpha)));
     const double f = interpolate(fem_z, fem_psi, z);
     if (!std::isnan(f)) fem = std::max(fem, std::abs(psi - f));
+    error = closed_form
+                ? std::max(error, std::abs(psi - gardner_steady_head(z, rain_over_k, alpha)))
+                : fem;
     if (z > top - 0.5 * dp) {
       top_sum += psi;
       ++top_count;
@@ -153,9 +182,11 @@ ClosedColumnBalance run_closed_rainfall_column(const VerifyOptions& options, int
   return {water(run.scene->sph_stage()->particles(0)) - start, rain * width * time};
 }
 
-int verify_rainfall_column(const VerifyOptions& options) {
-  const std::vector<double> fem_heads = rainfall_column_fem_heads(options);
-  {
+namespace {
+int verify_rainfall_soil(const VerifyOptions& options, RainfallSoil soil) {
+  const std::vector<double> fem_heads = rainfall_column_fem_heads(options, soil);
+  const bool closed_form = soil == RainfallSoil::gardner;
+  if (closed_form) {
     const ClosedColumnBalance b = run_closed_rainfall_column(options, 0, 2.0);
     std::ostringstream m;
     m << "  rainfall-column closed at its base, 2 s of rain: the water gained " << b.gain
@@ -165,29 +196,39 @@ int verify_rainfall_column(const VerifyOptions& options) {
   std::vector<std::vector<double>> rows;
   bool passed = false;
   for (int k = 0; k < options.levels; ++k) {
-    const RainfallColumnLevel l = run_rainfall_column_level(options, k, fem_heads);
+    const RainfallColumnLevel l = run_rainfall_column_level(options, k, fem_heads, soil);
     passed = l.result.passed;
     rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
                     l.result.wall_seconds, l.result.error, l.fem_difference, l.psi_top,
                     l.psi_top_exact, l.steady_change, l.flow_substeps,
                     l.result.passed ? 1.0 : 0.0});
     std::ostringstream m;
-    m << "  rainfall-column level " << k << ": dp = " << l.result.dp << " m, " << l.result.particles
-      << " particles, " << l.result.steps << " steps (" << l.flow_substeps
-      << " flow sub-steps each), " << l.result.wall_seconds << " s; psi within "
-      << 100 * l.result.error << " % of |psi_top| of the closed form, " << 100 * l.fem_difference
-      << " % of the FEM stage's; psi at the top " << l.psi_top << " m (closed form "
-      << l.psi_top_exact << " m); changing by " << 100 * l.steady_change << " % over the last "
-      << settle_window << " s";
+    m << "  rainfall-column" << soil_name(soil) << " level " << k << ": dp = " << l.result.dp
+      << " m, " << l.result.particles << " particles, " << l.result.steps << " steps ("
+      << l.flow_substeps << " flow sub-steps each), " << l.result.wall_seconds << " s; psi";
+    if (closed_form)
+      m << " within " << 100 * l.result.error << " % of |psi_top| of the closed form,";
+    m << " within " << 100 * l.fem_difference << " % of the FEM stage's; psi at the top "
+      << l.psi_top << " m (" << (closed_form ? "closed form " : "FEM ") << l.psi_top_exact
+      << " m); changing by " << 100 * l.steady_change << " % over the last " << settle_window
+      << " s";
     core::Log::info(m.str());
   }
   write_table(
-      options.output_dir + "/rainfall-column.csv",
-      {"level", "dp [m]", "particles", "steps", "wall [s]", "error max|psi - psi_exact|/|psi_top|",
-       "max|psi - psi_FEM|/|psi_top|", "psi top row [m]", "psi_exact top [m]",
-       "change over the last 2 s /|psi_top|", "flow sub-steps per step", "passed"},
+      options.output_dir + "/rainfall-column" + soil_name(soil) + ".csv",
+      {"level", "dp [m]", "particles", "steps", "wall [s]",
+       closed_form ? "error max|psi - psi_exact|/|psi_top|" : "error max|psi - psi_FEM|/|psi_top|",
+       "max|psi - psi_FEM|/|psi_top|", "psi top row [m]",
+       closed_form ? "psi_exact top [m]" : "psi_FEM top [m]", "change over the last 2 s /|psi_top|",
+       "flow sub-steps per step", "passed"},
       rows);
   return passed ? 0 : 1;
+}
+}  // namespace
+
+int verify_rainfall_column(const VerifyOptions& options) {
+  const int gardner = verify_rainfall_soil(options, RainfallSoil::gardner);
+  return std::max(gardner, verify_rainfall_soil(options, RainfallSoil::van_genuchten));
 }
 
 }  // namespace geohazard::pipelines

@@ -22,9 +22,15 @@ struct RainfallColumnLevel {
   double flow_substeps = 0;  ///< flow sub-steps per mechanical step, mean
 };
 
-/// Runs level k (dp = 0.25 m / 2^k) against the FEM heads fem_heads (x, y, h per node).
+/// The soil of the column: Gardner's (the scene's, with the closed form) or van Genuchten's
+/// (g_a = 1 1/m, g_n = 2, g_l = 0.5: the FEM stage is then the only reference).
+enum class RainfallSoil { gardner, van_genuchten };
+
+/// Runs level k (dp = 0.25 m / 2^k) against the FEM heads fem_heads (x, y, h per node); for
+/// van Genuchten's soil the error is the difference from the FEM stage.
 RainfallColumnLevel run_rainfall_column_level(const VerifyOptions& options, int level,
-                                              const std::vector<double>& fem_heads);
+                                              const std::vector<double>& fem_heads,
+                                              RainfallSoil soil = RainfallSoil::gardner);
 
 /// The column with its base closed (sph.soil.drained_walls empty), rained on for `time` s from
 /// the hydrostatic suction: the water it holds, sum_i theta_i V_i, gains the rain r b t that
@@ -36,7 +42,9 @@ struct ClosedColumnBalance {
 ClosedColumnBalance run_closed_rainfall_column(const VerifyOptions& options, int level,
                                                double time);
 
-/// The FEM stage's nodal heads (x, y, h per node) of gardner-column.prm at fem.refinements 3.
-std::vector<double> rainfall_column_fem_heads(const VerifyOptions& options);
+/// The FEM stage's nodal heads (x, y, h per node) of gardner-column.prm at fem.refinements 3,
+/// with the soil's retention law.
+std::vector<double> rainfall_column_fem_heads(const VerifyOptions& options,
+                                              RainfallSoil soil = RainfallSoil::gardner);
 
 }  // namespace geohazard::pipelines

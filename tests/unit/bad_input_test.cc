@@ -158,6 +158,9 @@ const std::vector<BadCase> cases = {
     scene("drained_walls_box_incomplete", "consolidating_column.prm",
           {"sph.soil.drained_walls", "0, 0, 1: head 0", "4 coordinates"})
         .with_args({"--set", "sph.soil.drained_walls=0, 0, 1: head 0"}),
+    scene("drained_walls_on_no_wall", "consolidating_column.prm",
+          {"sph.soil.drained_walls", "box 1", "no wall particle"})
+        .with_args({"--set", "sph.soil.drained_walls=0.05, 0.3, 0.15, 0.4: head 0"}),
     scene("drained_walls_no_head", "consolidating_column.prm",
           {"sph.soil.drained_walls", "': head H'"})
         .with_args({"--set", "sph.soil.drained_walls=0, 0, 1, 1: level 2"}),

@@ -276,3 +276,36 @@ TEST(Soil, OnlySaturatedPoresCarryTheFlow) {
     }
   }
 }
+
+TEST(Soil, KozenyCarmanScalesTheFlowWithThePorosityOfTheCurrentVolume) {
+  // The quadratic phi of the Laplacian test on a block compressed by 4 % (rho = 1.04 rho_0,
+  // incompressible grains: n = 1 - (1 - n_0) 1.04 = 0.376 from n_0 = 0.4): inside, the rate
+  // with kozeny_carman is that without times [n^3 / (1 - n)^2] / [n_0^3 / (1 - n_0)^2] =
+  // (0.05316 / 0.38938) / (0.064 / 0.36) = 0.7679.
+  const int n = 16;
+  const double gamma_w = 1000 * 9.81, c = 1e6, top = n * 0.01;
+  auto u_of = [&](double x, double y) { return gamma_w * (top - y) + c * (x - 0.08) * (x - 0.08); };
+  auto compressed_rate = [&](const std::string& on, const std::string& name) {
+    FlowBlock f = flow_block(n, u_of,
+                             {{"sph.soil.hydraulic_conductivity", "1e-6"},
+                              {"sph.soil.porosity", "0.4"},
+                              {"sph.soil.kozeny_carman", on}},
+                             name);
+    double* rho = f.block->ps.data(Field::density);
+    for (std::size_t i = 0; i < f.block->ps.size(); ++i) rho[i] *= 1.04;
+    return std::make_pair(flow_rate(f, 1e-7), std::move(f));
+  };
+  auto [plain, fp] = compressed_rate("false", "kc_off");
+  auto [kc, fk] = compressed_rate("true", "kc_on");
+  const double n0 = 0.4, ni = 1 - (1 - n0) * 1.04;
+  const double factor = ni * ni * ni / ((1 - ni) * (1 - ni)) * (1 - n0) * (1 - n0) / (n0 * n0 * n0);
+  EXPECT_NEAR(factor, 0.7679, 1e-4);
+  int inside = 0;
+  for (std::size_t i = 0; i < fk.block->ps.size(); ++i) {
+    if (!fk.block->interior(i, 3)) continue;
+    ASSERT_GT(std::abs(plain[i]), 0.0);
+    EXPECT_NEAR(kc[i] / plain[i], factor, 1e-9) << i;
+    ++inside;
+  }
+  EXPECT_EQ(inside, (n - 6) * (n - 6));
+}

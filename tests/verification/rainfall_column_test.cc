@@ -46,3 +46,19 @@ TEST(RainfallColumn, SteadyRainGivesTheClosedFormAndTheFemStagesProfile) {
   }
   EXPECT_LT(fine.result.error, 0.5 * coarse.result.error);
 }
+
+TEST(RainfallColumn, AVanGenuchtenColumnGivesTheFemStagesProfile) {
+  // The same column with van Genuchten's soil (g_a = 1 1/m, g_n = 2), whose capacity falls to 0
+  // at saturation: against the FEM stage's steady seepage with the same law, within 2 % of
+  // |psi_top| at dp = 0.25 m (measured 1.34 %; 0.38 % at 0.125 m), and steady.
+  const auto options = geohazard::testing_support::verify_options("rainfall-column-vg");
+  const std::vector<double> fem = rainfall_column_fem_heads(options, RainfallSoil::van_genuchten);
+  const RainfallColumnLevel l =
+      run_rainfall_column_level(options, 0, fem, RainfallSoil::van_genuchten);
+  EXPECT_LT(l.result.error, 0.02);
+  EXPECT_EQ(l.result.error, l.fem_difference);
+  EXPECT_LT(l.steady_change, 1e-3);
+  EXPECT_TRUE(l.result.passed);
+  // Its gravity-drained top sits where k_rel = r/K_s = 0.1, wetter than Gardner's -2.30 m.
+  EXPECT_NEAR(l.psi_top, -0.879, 0.01);
+}
