@@ -14,6 +14,7 @@ add_library(geohazard_sph
   soil_initial_state.cc
   soil_pore_flow.cc
   soil_unsaturated.cc
+  soil_report.cc
   soil_pairs.cc
   sph_stage.cc
   runout.cc
