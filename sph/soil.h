@@ -152,6 +152,9 @@ class SoilModule : public Module {
   void read_drained_walls(const core::Parameters& prm);
   /// sph.soil.drained_walls: the total head [m] of the box that holds point b, or NaN.
   double drained_wall_head(const double* b) const;
+  /// Adds a flow sub-step of `step` s to the water balance: the rain taken in and the water
+  /// that left through the drained walls (rain_taken_, drained_out_).
+  void account_flow(const ParticleSet& particles, double step);
   /// The acceleration of the free-surface load sph.soil.surface_pressure into surcharge_acc_.
   void compute_surcharge(const ParticleSet& particles, const NeighbourList& neighbours);
   /// The drained surface's lattice calibration: the Shepard sums of the rows of a regular
@@ -242,6 +245,14 @@ class SoilModule : public Module {
   };
   std::vector<DrainedWall> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
+  /// The water balance of the flow (2D: per metre of thickness): rain taken in and water out
+  /// through the drained walls since the start [m3], the latest discharge through them [m3/s],
+  /// the step's rain rate [m3/s]; per wall particle 1 if drained, per particle its exchange
+  /// with the drained walls in the rate's units.
+  double rain_taken_ = 0, drained_out_ = 0, drain_discharge_ = 0, rain_rate_ = 0;
+  std::vector<unsigned char> wall_drained_;
+  std::vector<double> drain_rate_;
+  std::vector<double> rain_in_;     ///< rain each particle takes in, V_i times the rate's units
   std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]
   bool kozeny_carman_ = false;      ///< a material's k follows its porosity (Kozeny-Carman)
   std::vector<double> flow_ks_;     ///< saturated k of each particle at the step's volume [m/s]

@@ -108,6 +108,7 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
   if (classify) {
     wall_inside_.assign(n, 0);
     flow_ghost_.assign(n, no_ghost);
+    if (!drained_walls_.empty()) wall_drained_.assign(n, 0);
   }
   double* wall_phi = wall_phi_.data();
   unsigned char* inside = wall_inside_.data();
@@ -160,6 +161,7 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
       for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
       const double head = drained_wall_head(b);
       if (!std::isnan(head)) wall_phi[i] = 2 * gamma_w * head - wall_phi[i];
+      if (classify) wall_drained_[i] = !std::isnan(head);
     }
   }
 }
@@ -249,6 +251,8 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   flow_const_.assign(n, 0.0);
   double* coef = flow_coef_.data();
   double a_max = 0;
+  if (rain > 0) rain_in_.assign(n, 0.0);
+  double* rain_in = rain > 0 ? rain_in_.data() : nullptr;
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
@@ -320,7 +324,9 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       if (rain > 0) {
         double gs = 0;
         for (int d = 0; d < D; ++d) gs += gravity[d] * S1[d];
-        constant += 2.0 * rain * std::max(0.0, gs / g_norm);
+        const double taken = 2.0 * rain * std::max(0.0, gs / g_norm);
+        constant += taken;
+        rain_in[i] = m[i] / rho[i] * taken;
       }
     } else if (drained && share < surface_share) {
       // The depth below the surface from the lattice rows' Shepard sums: linear between two
@@ -352,6 +358,11 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     flow_const_[i] = constant;
     a_max = std::max(a_max, -diag);
   }
+  // The step's rain, summed serially in the particles' (cell-sorted) order: the figure does
+  // not depend on the threads.
+  rain_rate_ = 0;
+  if (rain_in)
+    for (std::size_t i = 0; i < n; ++i) rain_rate_ += rain_in[i] / k_f_;
   return a_max;
 }
 
@@ -365,6 +376,16 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
   const double* coef = flow_coef_.data();
   pore_rate_.resize(n);
   double* rate = pore_rate_.data();
+  // With drained walls also each particle's exchange with them, c (phi_i - phi_w) summed
+  // (drain_rate_, in the rate's units; negative where water leaves).
+  const bool drained = !drained_walls_.empty();
+  if (drained) drain_rate_.assign(n, 0.0);
+  const unsigned char* to_drain = drained ? wall_drained_.data() : nullptr;
+  double* drain = drained ? drain_rate_.data() : nullptr;
+  const int D = ps.dim();
+  const double* x = ps.data(Field::position);
+  const double* gravity = env_.gravity.data();
+  const double rho_w = rho_w_;
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) {
@@ -373,10 +394,34 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
     }
     double sum = flow_diag_[i] * u[i] + flow_const_[i];
     const double* c = coef + flow_offset_[i];
-    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c)
-      sum -= *c * (kind[*it] == Kind::wall ? wall_phi[*it] : u[*it]);
+    double phi_i = u[i], out = 0;
+    if (drained)
+      for (int d = 0; d < D; ++d) phi_i -= rho_w * gravity[d] * x[D * i + d];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c) {
+      const std::uint32_t j = *it;
+      if (kind[j] != Kind::wall) {
+        sum -= *c * u[j];
+        continue;
+      }
+      sum -= *c * wall_phi[j];
+      if (drained && to_drain[j]) out += *c * (phi_i - wall_phi[j]);
+    }
     rate[i] = sum;
+    if (drained) drain[i] = out;
   }
+}
+
+void SoilModule::account_flow(const ParticleSet& ps, double step) {
+  // Serially, in the particles' (cell-sorted) order: the figures do not depend on the threads.
+  rain_taken_ += rain_rate_ * step;
+  if (drained_walls_.empty()) return;
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  double out = 0;
+  for (std::size_t i = 0; i < drain_rate_.size(); ++i)
+    if (drain_rate_[i] != 0) out -= m[i] / rho[i] * drain_rate_[i];
+  drain_discharge_ = out / k_f_;
+  drained_out_ += drain_discharge_ * step;
 }
 
 void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
@@ -395,6 +440,7 @@ void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {
   const double dt_flow = dt / static_cast<double>(substeps);
   for (long k = 0; k < substeps; ++k) {
     pore_flow_rates(ps, *flow_neighbours_, k == 0);  // the first: prepare set the walls' phi
+    account_flow(ps, dt_flow);
     const double* rate = pore_rate_.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -442,6 +488,7 @@ void SoilModule::advance_unsaturated_flow(ParticleSet& ps, double dt) {
     double step = a_max > 0 ? std::min(remaining, flow_courant / a_max) : remaining;
     if (remaining - step <= 1e-9 * dt) step = remaining;
     pore_flow_rates(ps, *flow_neighbours_, substeps == 0);
+    account_flow(ps, step);
     const double* rate = pore_rate_.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {

@@ -125,7 +125,10 @@ nlohmann::json SoilModule::report() const {
                                      : nlohmann::json("off");
       out["kozeny_carman, by material"] = kc;
     }
-    if (rainfall_ > 0) out["rainfall r [m/s]"] = rainfall_;
+    if (rainfall_ > 0) {
+      out["rainfall r [m/s]"] = rainfall_;
+      out[env_.dim == 2 ? "rain taken in [m3/m]" : "rain taken in [m3]"] = rain_taken_;
+    }
     if (!drained_walls_.empty()) {
       nlohmann::json walls = nlohmann::json::array();
       for (const DrainedWall& w : drained_walls_) {
@@ -137,6 +140,11 @@ nlohmann::json SoilModule::report() const {
         walls.push_back({{"box lower [m]", lo}, {"box upper [m]", hi}, {"head H [m]", w.head}});
       }
       out["drained_walls"] = walls;
+      const bool plane = env_.dim == 2;
+      out[plane ? "water out through the drained walls [m3/m]"
+                : "water out through the drained walls [m3]"] = drained_out_;
+      out[plane ? "discharge through the drained walls at the end [m2/s]"
+                : "discharge through the drained walls at the end [m3/s]"] = drain_discharge_;
     }
     out["flow sub-steps per step, mean"] =
         flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;

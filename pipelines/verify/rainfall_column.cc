@@ -79,10 +79,12 @@ RainfallColumnLevel run_rainfall_column_level(const VerifyOptions& options, int 
   const bool closed_form = soil == RainfallSoil::gardner;
   const std::string scene_file = options.scenes_dir + "/rainfall-column.prm";
   const double dp = 0.25 / std::pow(2.0, level);
-  double end_time = 0, rain_over_k = 0, alpha = 0, gamma_w = 0;
+  double end_time = 0, rain_over_k = 0, alpha = 0, gamma_w = 0, rain_on_width = 0;
   {
     Scene s(scene_file, {setting("sph.dp", dp)});
     const auto& prm = s.parameters();
+    const auto block = prm.tuples("geometry.fluid").front();
+    rain_on_width = prm.real("sph.soil.rainfall") * (block[2] - block[0]);
     end_time = prm.real("sph.end_time");
     rain_over_k = prm.real("sph.soil.rainfall") / prm.real("sph.soil.hydraulic_conductivity");
     alpha = prm.real("sph.soil.g_a");
@@ -146,6 +148,9 @@ RainfallColumnLevel run_rainfall_column_level(const VerifyOptions& options, int 
                       out.fem_difference <= target && out.steady_change <= steady_target;
   const nlohmann::json report = run.scene->sph_stage()->module(0).report();
   out.flow_substeps = report.value("flow sub-steps per step, mean", 0.0);
+  out.discharge_ratio =
+      report.value("discharge through the drained walls at the end [m2/s]", 0.0) / rain_on_width;
+  out.result.passed = out.result.passed && std::abs(out.discharge_ratio - 1) <= steady_target;
   return out;
 }
 
@@ -200,7 +205,7 @@ int verify_rainfall_soil(const VerifyOptions& options, RainfallSoil soil) {
     passed = l.result.passed;
     rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
                     l.result.wall_seconds, l.result.error, l.fem_difference, l.psi_top,
-                    l.psi_top_exact, l.steady_change, l.flow_substeps,
+                    l.psi_top_exact, l.steady_change, l.discharge_ratio, l.flow_substeps,
                     l.result.passed ? 1.0 : 0.0});
     std::ostringstream m;
     m << "  rainfall-column" << soil_name(soil) << " level " << k << ": dp = " << l.result.dp
@@ -211,7 +216,7 @@ int verify_rainfall_soil(const VerifyOptions& options, RainfallSoil soil) {
     m << " within " << 100 * l.fem_difference << " % of the FEM stage's; psi at the top "
       << l.psi_top << " m (" << (closed_form ? "closed form " : "FEM ") << l.psi_top_exact
       << " m); changing by " << 100 * l.steady_change << " % over the last " << settle_window
-      << " s";
+      << " s; the discharge through the base " << l.discharge_ratio << " of the rain";
     core::Log::info(m.str());
   }
   write_table(
@@ -220,7 +225,7 @@ int verify_rainfall_soil(const VerifyOptions& options, RainfallSoil soil) {
        closed_form ? "error max|psi - psi_exact|/|psi_top|" : "error max|psi - psi_FEM|/|psi_top|",
        "max|psi - psi_FEM|/|psi_top|", "psi top row [m]",
        closed_form ? "psi_exact top [m]" : "psi_FEM top [m]", "change over the last 2 s /|psi_top|",
-       "flow sub-steps per step", "passed"},
+       "discharge through the base / (r b)", "flow sub-steps per step", "passed"},
       rows);
   return passed ? 0 : 1;
 }

@@ -20,6 +20,9 @@ struct RainfallColumnLevel {
   /// max |psi(t_end) - psi(t_end - settle_window)| / |psi_exact(top)|: how steady it is [-]
   double steady_change = 0;
   double flow_substeps = 0;  ///< flow sub-steps per mechanical step, mean
+  /// The discharge through the drained base at the end over the rain r b on the width b: 1 at
+  /// a steady state [-].
+  double discharge_ratio = 0;
 };
 
 /// The soil of the column: Gardner's (the scene's, with the closed form) or van Genuchten's

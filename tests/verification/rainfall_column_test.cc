@@ -43,6 +43,8 @@ TEST(RainfallColumn, SteadyRainGivesTheClosedFormAndTheFemStagesProfile) {
     EXPECT_LT(l->steady_change, 1e-3);
     EXPECT_TRUE(l->result.passed);
     EXPECT_NEAR(l->psi_top, l->psi_top_exact, 0.02 * std::abs(l->psi_top_exact));
+    // Steady, the drained base lets out the rain that falls (measured 0.99981 at dp = 0.25 m).
+    EXPECT_NEAR(l->discharge_ratio, 1.0, 1e-3);
   }
   EXPECT_LT(fine.result.error, 0.5 * coarse.result.error);
 }
@@ -58,6 +60,7 @@ TEST(RainfallColumn, AVanGenuchtenColumnGivesTheFemStagesProfile) {
   EXPECT_LT(l.result.error, 0.02);
   EXPECT_EQ(l.result.error, l.fem_difference);
   EXPECT_LT(l.steady_change, 1e-3);
+  EXPECT_NEAR(l.discharge_ratio, 1.0, 1e-3);  // measured 0.99973
   EXPECT_TRUE(l.result.passed);
   // Its gravity-drained top sits where k_rel = r/K_s = 0.1, wetter than Gardner's -2.30 m.
   EXPECT_NEAR(l.psi_top, -0.879, 0.01);
