@@ -242,15 +242,22 @@ class SoilModule : public Module {
   struct DrainedWall {
     double lo[3], hi[3];
     double head;
+    /// Whether the box holds point b (dim coordinates).
+    bool holds(const double* b, int dim) const {
+      for (int d = 0; d < dim; ++d)
+        if (b[d] < lo[d] || b[d] > hi[d]) return false;
+      return true;
+    }
   };
   std::vector<DrainedWall> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
   /// The water balance of the flow (2D: per metre of thickness): rain taken in and water out
   /// through the drained walls since the start [m3], the latest discharge through them [m3/s],
-  /// the step's rain rate [m3/s]; per wall particle 1 if drained, per particle its exchange
-  /// with the drained walls in the rate's units.
+  /// the step's rain rate [m3/s]; per wall particle the total head its drained box holds (NaN:
+  /// impermeable), found once per step; per particle its exchange with the drained walls in
+  /// the rate's units.
   double rain_taken_ = 0, drained_out_ = 0, drain_discharge_ = 0, rain_rate_ = 0;
-  std::vector<unsigned char> wall_drained_;
+  std::vector<double> wall_head_;
   std::vector<double> drain_rate_;
   std::vector<double> rain_in_;     ///< rain each particle takes in, V_i times the rate's units
   std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]

@@ -21,6 +21,7 @@
 // surface.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sph/soil.h"
 #include "sph/wall_image.h"
@@ -108,7 +109,7 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
   if (classify) {
     wall_inside_.assign(n, 0);
     flow_ghost_.assign(n, no_ghost);
-    if (!drained_walls_.empty()) wall_drained_.assign(n, 0);
+    if (!drained_walls_.empty()) wall_head_.assign(n, std::numeric_limits<double>::quiet_NaN());
   }
   double* wall_phi = wall_phi_.data();
   unsigned char* inside = wall_inside_.data();
@@ -156,12 +157,14 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
     if (kr) kr[i] = kr[g];
     if (drained) {
       // A drained wall holds phi_b = gamma_w H at its surface point, midway to the image: the
-      // wall particle lends the ghost's phi reflected through it, 2 phi_b - phi_g.
-      double b[3] = {};
-      for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * i + d] + image[D * i + d]);
-      const double head = drained_wall_head(b);
-      if (!std::isnan(head)) wall_phi[i] = 2 * gamma_w * head - wall_phi[i];
-      if (classify) wall_drained_[i] = !std::isnan(head);
+      // wall particle lends the ghost's phi reflected through it, 2 phi_b - phi_g. Its box is
+      // found in the classifying pass.
+      if (classify) {
+        double b[3] = {};
+        wall_surface_point(x, image, i, D, b);
+        wall_head_[i] = drained_wall_head(b);
+      }
+      if (!std::isnan(wall_head_[i])) wall_phi[i] = 2 * gamma_w * wall_head_[i] - wall_phi[i];
     }
   }
 }
@@ -273,7 +276,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         // The ghost: the reflection b + M (x_g - b) of the soil particle g through the wall
         // surface point b of wall particle j.
         double b[D], xg[D];
-        for (int d = 0; d < D; ++d) b[d] = 0.5 * (x[D * j + d] + image[D * j + d]);
+        wall_surface_point(x, image, j, D, b);
         for (int a = 0; a < D; ++a) {
           xg[a] = b[a];
           for (int c2 = 0; c2 < D; ++c2)
@@ -380,7 +383,7 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
   // (drain_rate_, in the rate's units; negative where water leaves).
   const bool drained = !drained_walls_.empty();
   if (drained) drain_rate_.assign(n, 0.0);
-  const unsigned char* to_drain = drained ? wall_drained_.data() : nullptr;
+  const double* wall_head = drained ? wall_head_.data() : nullptr;
   double* drain = drained ? drain_rate_.data() : nullptr;
   const int D = ps.dim();
   const double* x = ps.data(Field::position);
@@ -404,7 +407,7 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
         continue;
       }
       sum -= *c * wall_phi[j];
-      if (drained && to_drain[j]) out += *c * (phi_i - wall_phi[j]);
+      if (drained && !std::isnan(wall_head[j])) out += *c * (phi_i - wall_phi[j]);
     }
     rate[i] = sum;
     if (drained) drain[i] = out;

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/parameters.h"
 #include "sph/soil.h"
+#include "sph/wall_image.h"
 
 namespace geohazard::sph {
 
@@ -121,12 +122,9 @@ void SoilModule::check_particles(const ParticleSet& ps) const {
     std::size_t held = 0;
     for (std::size_t i = 0; image && i < ps.size(); ++i) {
       if (ps.kind()[i] != Kind::wall) continue;
-      bool in = true;
-      for (int d = 0; d < D; ++d) {
-        const double b = 0.5 * (x[D * i + d] + image[D * i + d]);
-        in = in && b >= w.lo[d] && b <= w.hi[d];
-      }
-      held += in ? 1 : 0;
+      double b[3] = {};
+      wall_surface_point(x, image, i, D, b);
+      held += w.holds(b, D) ? 1 : 0;
     }
     if (held == 0) {
       std::ostringstream m;
@@ -143,11 +141,8 @@ void SoilModule::check_particles(const ParticleSet& ps) const {
 
 double SoilModule::drained_wall_head(const double* b) const {
   const int D = env_.dim;
-  for (const DrainedWall& w : drained_walls_) {
-    bool in = true;
-    for (int d = 0; d < D; ++d) in = in && b[d] >= w.lo[d] && b[d] <= w.hi[d];
-    if (in) return w.head;
-  }
+  for (const DrainedWall& w : drained_walls_)
+    if (w.holds(b, D)) return w.head;
   return std::numeric_limits<double>::quiet_NaN();
 }
 

@@ -13,6 +13,13 @@
 
 namespace geohazard::sph {
 
+/// The point on the wall surface of wall particle i: midway between it and its mirror image
+/// (positions x, images: dim values per particle).
+inline void wall_surface_point(const double* x, const double* image, std::size_t i, int dim,
+                               double* b) {
+  for (int d = 0; d < dim; ++d) b[d] = 0.5 * (x[dim * i + d] + image[dim * i + d]);
+}
+
 /// Calls visit(j, w_narrow, w) for each soil particle j of wall particle i's image list, with
 /// the narrow kernel's and the kernel's weights at its distance from the image (positions x,
 /// images: dim values per particle).
