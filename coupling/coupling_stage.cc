@@ -79,10 +79,10 @@ CouplingStage::CouplingStage(const core::Parameters& prm) : scene_file_(prm.sour
     law["youngs_modulus"] = number(m.E);
     law["poisson_ratio"] = number(m.nu);
     if (flow) {
-      // The runout's pore water flows with the soil the FEM seepage solved: its conductivity
-      // (the geometric mean of k_h and k_v, the isotropic k of the same discharge through a
-      // square; the SPH flow is isotropic) and its retention law.
-      law["hydraulic_conductivity"] = number(std::sqrt(m.k_h * m.k_v));
+      // The runout's pore water flows with the soil the FEM seepage solved: its conductivities
+      // k_h and k_v and its retention law.
+      law["hydraulic_conductivity"] = number(m.k_h);
+      if (m.k_v != m.k_h) law["vertical_hydraulic_conductivity"] = number(m.k_v);
       const materials::Retention& r = m.retention;
       law["retention"] = r.law == materials::RetentionLaw::gardner ? "gardner" : "van_genuchten";
       law["g_a"] = number(r.g_a);

@@ -35,6 +35,7 @@ add_library(geohazard_pipelines
   verify/hydrostatic_ground.cc
   verify/terzaghi.cc
   verify/rainfall_column.cc
+  verify/charny_sph.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc
   verify/k0_column.cc

@@ -27,7 +27,8 @@ const std::vector<std::string> material_keys = {
     "residual_cohesion", "residual_friction_angle", "softening_strain",    "tension_cutoff",
     "dp_match",          "k0",                      "wall_friction_angle", "hydraulic_conductivity",
     "retention",         "porosity",                "g_a",                 "g_n",
-    "g_l",               "residual_saturation",     "k_rel_min",           "kozeny_carman"};
+    "g_l",               "residual_saturation",     "k_rel_min",           "kozeny_carman",
+    "vertical_hydraulic_conductivity"};
 // clang-format on
 
 materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
@@ -118,6 +119,14 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
   m.c_p = m.law.elasticity().p_wave_speed(rho0);
   if (m.k0 == 0) m.k0 = m.law.elasticity().k0();
   m.porosity = prm.real(sec + ".porosity");
+  if (const double k_v = prm.real(sec + ".vertical_hydraulic_conductivity"); k_v > 0) {
+    m.anisotropy = k_v / m.k_h;
+    if (!(m.anisotropy >= AnisotropicWeight::smallest_ratio &&
+          m.anisotropy <= AnisotropicWeight::largest_ratio))
+      throw core::InputError(
+          file, sec + ".vertical_hydraulic_conductivity",
+          "k_v / k_h = " + std::to_string(m.anisotropy) + " lies outside [0.01, 100]");
+  }
   m.kozeny_carman = prm.boolean(sec + ".kozeny_carman");
   const std::string retention = prm.text(sec + ".retention");
   if (retention != "none") {
@@ -278,6 +287,11 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "hydraulic conductivity k of the saturated soil, Darcy's q = -k grad(h) with the "
              "piezometric head h = u / gamma_w + z (pore_pressure = consolidating); between two "
              "materials the harmonic mean");
+  s.add_real(section, "vertical_hydraulic_conductivity", 0, 0, 1, "m/s",
+             "k_v, the saturated conductivity along gravity (pore_pressure = consolidating): "
+             "hydraulic_conductivity is then k_h, across it (a layered fill, a waste body "
+             "placed in lifts), K = k_h (I + (k_v / k_h - 1) g^ g^T), k_v / k_h within [0.01, "
+             "100]; between two materials the harmonic mean of each; 0: k_v = k_h");
   s.add_selection(section, "retention", "none", "none|van_genuchten|gardner",
                   "pore water of an unsaturated soil (pore_pressure = consolidating): none (a "
                   "pore at u <= 0 holds air, takes no flow and keeps its u); van_genuchten or "
@@ -471,7 +485,9 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
   for (const SoilMaterial& m : materials_) {
     unsaturated_ = unsaturated_ || m.unsaturated;
     kozeny_carman_ = kozeny_carman_ || m.kozeny_carman;
+    anisotropic_ = anisotropic_ || m.anisotropy != 1.0;
   }
+  anisotropic_ = anisotropic_ && pore_ == PorePressure::consolidating;
   unsaturated_ =
       unsaturated_ && (pore_ == PorePressure::undrained || pore_ == PorePressure::consolidating);
   rainfall_ = prm.real("sph.soil.rainfall");

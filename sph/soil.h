@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "materials/retention.h"
+#include "sph/anisotropic_darcy.h"
 #include "sph/module.h"
 #include "sph/soil_law.h"
 
@@ -39,7 +40,8 @@ struct SoilMaterial {
   double k0;         ///< K0 of the initial stress [-]
   double tan_delta;  ///< tan of the basal friction angle delta against the walls [-]
   double c_p;        ///< P-wave speed sqrt((K + 4G/3) / rho_0) [m/s]
-  /// Hydraulic conductivity k of pore_pressure = consolidating (Darcy: q = -k grad h) [m/s].
+  /// Hydraulic conductivity k_h of pore_pressure = consolidating (Darcy: q = -K grad h), across
+  /// gravity [m/s].
   double k_h = 0;
   /// sph.soil.retention not none: the pores hold water and air below the air entry, with the
   /// saturation S(psi) and relative conductivity k_rel(psi) of the retention law at the
@@ -49,6 +51,8 @@ struct SoilMaterial {
   double porosity = 0.4;  ///< n_0 [-] (the water content n S of an unsaturated material)
   /// sph.soil.kozeny_carman: k follows the porosity of the particle's current volume.
   bool kozeny_carman = false;
+  /// k_v / k_h: the conductivity along gravity is k_v = a k_h (sph/anisotropic_darcy.h) [-].
+  double anisotropy = 1;
 };
 
 class SoilModule : public Module {
@@ -150,8 +154,8 @@ class SoilModule : public Module {
                        bool walls_current);
   /// Reads sph.soil.drained_walls into drained_walls_; throws InputError naming the key.
   void read_drained_walls(const core::Parameters& prm);
-  /// sph.soil.drained_walls: the total head [m] of the box that holds point b, or NaN.
-  double drained_wall_head(const double* b) const;
+  /// sph.soil.drained_walls: the index of the first box that holds point b, or -1.
+  int drained_wall_box(const double* b) const;
   /// Adds a flow sub-step of `step` s to the water balance: the rain taken in and the water
   /// that left through the drained walls (rain_taken_, drained_out_).
   void account_flow(const ParticleSet& particles, double step);
@@ -238,6 +242,10 @@ class SoilModule : public Module {
   /// lattice (1 for the kernel integral with eta = 0): the flow's coefficients are divided by it
   /// (calibrate_drained_surface) [-].
   double laplacian_norm_ = 1;
+  /// A material conducts anisotropically (k_v != k_h): the pair weights of the flow's Laplacian
+  /// follow the direction of each pair against gravity (sph/anisotropic_darcy.h).
+  bool anisotropic_ = false;
+  AnisotropicWeight anisotropic_weight_;
   /// sph.soil.drained_walls: boxes [lo, hi] of wall surface points held at a total head [m].
   struct DrainedWall {
     double lo[3], hi[3];
@@ -251,14 +259,20 @@ class SoilModule : public Module {
   };
   std::vector<DrainedWall> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
-  /// The water balance of the flow (2D: per metre of thickness): rain taken in and water out
-  /// through the drained walls since the start [m3], the latest discharge through them [m3/s],
-  /// the step's rain rate [m3/s]; per wall particle the total head its drained box holds (NaN:
-  /// impermeable), found once per step; per particle its exchange with the drained walls in
-  /// the rate's units.
-  double rain_taken_ = 0, drained_out_ = 0, drain_discharge_ = 0, rain_rate_ = 0;
-  std::vector<double> wall_head_;
+  /// The water balance of the flow (2D: per metre of thickness): rain taken in since the
+  /// start [m3] and the step's rain rate [m3/s]; per drained wall box and through the drained
+  /// free surface, the water out since the start [m3] and the latest discharge [m3/s]. Per
+  /// wall particle the drained box it lies in (-1: impermeable), found once per step; per
+  /// particle and box its exchange with the drained walls in the rate's units; per particle
+  /// the drained surface's part of its rate, surface_diag_ u + surface_const_; the particles
+  /// next to a drained wall or under the drained surface (flow_boundary_, once per step).
+  double rain_taken_ = 0, rain_rate_ = 0;
+  std::vector<double> drained_out_, drain_discharge_;
+  double surface_out_ = 0, surface_discharge_ = 0;
+  std::vector<std::int32_t> wall_box_;
   std::vector<double> drain_rate_;
+  std::vector<double> surface_diag_, surface_const_;
+  std::vector<std::uint32_t> flow_boundary_;
   std::vector<double> rain_in_;     ///< rain each particle takes in, V_i times the rate's units
   std::vector<double> flow_kr_;     ///< k_rel of each particle at the step's u [-]
   bool kozeny_carman_ = false;      ///< a material's k follows its porosity (Kozeny-Carman)

@@ -80,6 +80,7 @@ void SoilModule::calibrate_drained_surface() {
               volume * kernel.gradient_factor(std::sqrt(r2)) * r2 / (r2 + eta2) * a * a * dp * dp;
         }
     laplacian_norm_ = moment;
+    if (anisotropic_) anisotropic_weight_.calibrate(kernel, dp, eta2);
     const double interior = shepard(0, true);
     for (int k = 0;; ++k) {
       const double depth = (k + 0.5) * dp;
@@ -109,7 +110,7 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
   if (classify) {
     wall_inside_.assign(n, 0);
     flow_ghost_.assign(n, no_ghost);
-    if (!drained_walls_.empty()) wall_head_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    if (!drained_walls_.empty()) wall_box_.assign(n, -1);
   }
   double* wall_phi = wall_phi_.data();
   unsigned char* inside = wall_inside_.data();
@@ -162,9 +163,10 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
       if (classify) {
         double b[3] = {};
         wall_surface_point(x, image, i, D, b);
-        wall_head_[i] = drained_wall_head(b);
+        wall_box_[i] = drained_wall_box(b);
       }
-      if (!std::isnan(wall_head_[i])) wall_phi[i] = 2 * gamma_w * wall_head_[i] - wall_phi[i];
+      if (wall_box_[i] >= 0)
+        wall_phi[i] = 2 * gamma_w * drained_walls_[wall_box_[i]].head - wall_phi[i];
     }
   }
 }
@@ -245,6 +247,17 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   const double* kr = flow_kr_.data();
   const double rain = rainfall_ * k_f_ / laplacian_norm_;  // in the rate's units (K_f theta)
   const double g_norm = std::sqrt(g2);
+  // An anisotropic conductivity weighs each pair by its direction against gravity g^ (the last
+  // axis without gravity): the pair's k is then k_h, and w(a, c^2) with a = k_v / k_h of the
+  // pair's harmonic means and c = e . g^ (sph/anisotropic_darcy.h). The drained surface and
+  // the rain take the first moment S1a of the particle's own weights.
+  const bool anisotropic = anisotropic_;
+  const AnisotropicWeight& weight_of = anisotropic_weight_;
+  double down[D] = {};
+  if (g_norm > 0)
+    for (int d = 0; d < D; ++d) down[d] = gravity[d] / g_norm;
+  else
+    down[D - 1] = -1;
   flow_offset_.resize(n + 1);
   flow_offset_[0] = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -256,6 +269,14 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   double a_max = 0;
   if (rain > 0) rain_in_.assign(n, 0.0);
   double* rain_in = rain > 0 ? rain_in_.data() : nullptr;
+  // The water balance's particles: next to a drained wall, or drained through the surface.
+  const bool drained_walls = !drained_walls_.empty();
+  const std::int32_t* wall_box = drained_walls ? wall_box_.data() : nullptr;
+  std::vector<unsigned char> boundary(drained || drained_walls ? n : 0, 0);
+  if (drained) {
+    surface_diag_.assign(n, 0.0);
+    surface_const_.assign(n, 0.0);
+  }
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
@@ -263,13 +284,15 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     const double k_i = unsaturated ? saturated_k(i) * kr[i] : conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
-    double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {};
+    double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {}, S1a[D] = {};
+    const double a_i = table[material[i]].anisotropy;
     double* c = coef + flow_offset_[i];
     for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c) {
       const std::uint32_t j = *it;
       *c = 0;
       const bool wall_j = kind[j] == Kind::wall;
       if (wall_j && !inside[j]) continue;  // beyond the surface: missing
+      if (wall_box && wall_j && wall_box[j] >= 0) boundary[i] = 1;
       double dx[D], r2 = 0, gx = 0;
       const std::uint32_t g = wall_j ? ghost[j] : no_ghost;
       if (g != no_ghost) {
@@ -296,19 +319,37 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
       shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
+      double c_down2 = 0;
+      if (anisotropic) {
+        double c_down = 0;
+        for (int d = 0; d < D; ++d) c_down += down[d] * dx[d];
+        c_down2 = c_down * c_down / r2;
+        const double own = weight_of(a_i, c_down2, D);
+        for (int d = 0; d < D; ++d) S1a[d] += own * w * dx[d];
+      }
+      double a_ij = a_i;
       // A ghost pair takes the conductivity its mirrored twin in the soil takes.
       double k_ij = k_i;
       const std::uint32_t jk = g != no_ghost ? g : j;
       if (!wall_j || g != no_ghost) {
+        // With k_v = a k_h, the ratio of the two harmonic means.
+        const double a_j = table[material[jk]].anisotropy;
+        auto pair_ratio = [&](double ki, double kj) {
+          const double across = a_i * ki + a_j * kj;
+          return across > 0 ? a_i * a_j * (ki + kj) / across : a_i;
+        };
         if (unsaturated_i && table[material[jk]].unsaturated) {
           const double ki = saturated_k(i), kj = saturated_k(jk);
           k_ij = 2.0 * ki * kj / (ki + kj) * 0.5 * (kr[i] + kr[jk]);
+          if (anisotropic && a_j != a_i) a_ij = pair_ratio(ki, kj);
         } else {
           const double k_j = unsaturated ? saturated_k(jk) * kr[jk] : conductivity(jk);
           k_ij = k_i + k_j > 0 ? 2.0 * k_i * k_j / (k_i + k_j) : 0.0;
+          if (anisotropic && a_j != a_i) a_ij = pair_ratio(k_i, k_j);
         }
       }
       *c = coefficient * 2.0 * k_ij * w;  // <= 0
+      if (anisotropic) *c *= weight_of(a_ij, c_down2, D);
       diag += *c;
       // phi_i - phi_j = (u_i - u_j) - rho_w g . x_ij; at a wall phi_i - phi_w with
       // phi_i = u_i - rho_w g . x_i.
@@ -325,8 +366,9 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     const bool air_above = share < surface_share && u[i] < u_surface && (unsaturated_i || rain > 0);
     if (air_above) {
       if (rain > 0) {
+        // Anisotropic: the flux r g^ is carried by grad phi = -gamma_w r g^ / k_v.
         double gs = 0;
-        for (int d = 0; d < D; ++d) gs += gravity[d] * S1[d];
+        for (int d = 0; d < D; ++d) gs += gravity[d] * (anisotropic ? S1a[d] / a_i : S1[d]);
         const double taken = 2.0 * rain * std::max(0.0, gs / g_norm);
         constant += taken;
         rain_in[i] = m[i] / rho[i] * taken;
@@ -346,21 +388,32 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
           }
       }
       depth = std::max(depth, least_depth);
-      double s1 = 0, gs = 0;
+      // Anisotropic: u falls along the normal S1 / |S1|, and the weights are S1a's.
+      double s1 = 0, gs = 0, s1a = 0;
       for (int d = 0; d < D; ++d) {
         s1 += S1[d] * S1[d];
-        gs += gravity[d] * S1[d];
+        s1a += S1[d] * S1a[d];
+        gs += gravity[d] * (anisotropic ? S1a[d] : S1[d]);
       }
       s1 = std::sqrt(s1);
+      if (anisotropic) s1 = s1 > 0 ? s1a / s1 : 0.0;
       // 2 k_i (-(u_i - u_s) |S1| / d + rho_w g . S1)
-      diag -= coefficient * 2.0 * k_i * s1 / depth;
-      constant += coefficient * 2.0 * k_i * rho_w * gs;
-      if (u_surface != 0) constant += coefficient * 2.0 * k_i * u_surface * s1 / depth;
+      double surface_diag = -coefficient * 2.0 * k_i * s1 / depth;
+      double surface_constant = coefficient * 2.0 * k_i * rho_w * gs;
+      if (u_surface != 0) surface_constant += coefficient * 2.0 * k_i * u_surface * s1 / depth;
+      diag += surface_diag;
+      constant += surface_constant;
+      surface_diag_[i] = surface_diag;
+      surface_const_[i] = surface_constant;
+      boundary[i] = 1;
     }
     flow_diag_[i] = diag;
     flow_const_[i] = constant;
     a_max = std::max(a_max, -diag);
   }
+  flow_boundary_.clear();
+  for (std::size_t i = 0; i < boundary.size(); ++i)
+    if (boundary[i]) flow_boundary_.push_back(static_cast<std::uint32_t>(i));
   // The step's rain, summed serially in the particles' (cell-sorted) order: the figure does
   // not depend on the threads.
   rain_rate_ = 0;
@@ -379,11 +432,12 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
   const double* coef = flow_coef_.data();
   pore_rate_.resize(n);
   double* rate = pore_rate_.data();
-  // With drained walls also each particle's exchange with them, c (phi_i - phi_w) summed
+  // With drained walls also each particle's exchange with each box, c (phi_i - phi_w) summed
   // (drain_rate_, in the rate's units; negative where water leaves).
   const bool drained = !drained_walls_.empty();
-  if (drained) drain_rate_.assign(n, 0.0);
-  const double* wall_head = drained ? wall_head_.data() : nullptr;
+  const std::size_t boxes = drained_walls_.size();
+  if (drained) drain_rate_.resize(n * boxes);
+  const std::int32_t* wall_box = drained ? wall_box_.data() : nullptr;
   double* drain = drained ? drain_rate_.data() : nullptr;
   const int D = ps.dim();
   const double* x = ps.data(Field::position);
@@ -397,9 +451,12 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
     }
     double sum = flow_diag_[i] * u[i] + flow_const_[i];
     const double* c = coef + flow_offset_[i];
-    double phi_i = u[i], out = 0;
-    if (drained)
+    double phi_i = u[i];
+    double* out = drained ? drain + boxes * i : nullptr;
+    if (drained) {
       for (int d = 0; d < D; ++d) phi_i -= rho_w * gravity[d] * x[D * i + d];
+      for (std::size_t b = 0; b < boxes; ++b) out[b] = 0;
+    }
     for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++c) {
       const std::uint32_t j = *it;
       if (kind[j] != Kind::wall) {
@@ -407,24 +464,36 @@ void SoilModule::pore_flow_rates(const ParticleSet& ps, const NeighbourList& nl,
         continue;
       }
       sum -= *c * wall_phi[j];
-      if (drained && !std::isnan(wall_head[j])) out += *c * (phi_i - wall_phi[j]);
+      if (drained && wall_box[j] >= 0) out[wall_box[j]] += *c * (phi_i - wall_phi[j]);
     }
     rate[i] = sum;
-    if (drained) drain[i] = out;
   }
 }
 
 void SoilModule::account_flow(const ParticleSet& ps, double step) {
   // Serially, in the particles' (cell-sorted) order: the figures do not depend on the threads.
+  // Only the particles next to a drained wall or under the drained surface (flow_boundary_).
   rain_taken_ += rain_rate_ * step;
-  if (drained_walls_.empty()) return;
+  const std::size_t boxes = drained_walls_.size();
+  const bool surface = !surface_diag_.empty();
+  if (boxes == 0 && !surface) return;
   const double* m = ps.data(Field::mass);
   const double* rho = ps.data(Field::density);
-  double out = 0;
-  for (std::size_t i = 0; i < drain_rate_.size(); ++i)
-    if (drain_rate_[i] != 0) out -= m[i] / rho[i] * drain_rate_[i];
-  drain_discharge_ = out / k_f_;
-  drained_out_ += drain_discharge_ * step;
+  const double* u = ps.data(Field::pore_pressure);
+  drain_discharge_.assign(boxes, 0.0);
+  drained_out_.resize(boxes, 0.0);
+  double through_surface = 0;
+  for (const std::uint32_t i : flow_boundary_) {
+    const double V = m[i] / rho[i];
+    for (std::size_t b = 0; b < boxes; ++b) drain_discharge_[b] -= V * drain_rate_[boxes * i + b];
+    if (surface) through_surface -= V * (surface_diag_[i] * u[i] + surface_const_[i]);
+  }
+  for (std::size_t b = 0; b < boxes; ++b) {
+    drain_discharge_[b] /= k_f_;
+    drained_out_[b] += drain_discharge_[b] * step;
+  }
+  surface_discharge_ = through_surface / k_f_;
+  surface_out_ += surface_discharge_ * step;
 }
 
 void SoilModule::advance_pore_flow(ParticleSet& ps, double dt) {

@@ -96,6 +96,11 @@ nlohmann::json SoilModule::report() const {
     nlohmann::json k = nlohmann::json::array();
     for (const auto& m : materials_) k.push_back(m.k_h);
     out["hydraulic_conductivity k [m/s], by material"] = k;
+    if (anisotropic_) {
+      nlohmann::json kv = nlohmann::json::array();
+      for (const auto& m : materials_) kv.push_back(m.k_h * m.anisotropy);
+      out["vertical_hydraulic_conductivity k_v [m/s], by material (k = k_h)"] = kv;
+    }
     out["pore_fluid_density rho_w [kg/m3]"] = rho_w_;
     out["drained_surface"] = drained_surface_;
     if (surface_pore_pressure_ > 0) out["surface_pore_pressure [Pa]"] = surface_pore_pressure_;
@@ -129,22 +134,36 @@ nlohmann::json SoilModule::report() const {
       out["rainfall r [m/s]"] = rainfall_;
       out[env_.dim == 2 ? "rain taken in [m3/m]" : "rain taken in [m3]"] = rain_taken_;
     }
+    const bool plane = env_.dim == 2;
+    const char* volume = plane ? " [m3/m]" : " [m3]";
+    const char* rate = plane ? " at the end [m2/s]" : " at the end [m3/s]";
     if (!drained_walls_.empty()) {
       nlohmann::json walls = nlohmann::json::array();
-      for (const DrainedWall& w : drained_walls_) {
+      double total_out = 0, total_rate = 0;
+      for (std::size_t k = 0; k < drained_walls_.size(); ++k) {
+        const DrainedWall& w = drained_walls_[k];
         nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
         for (int d = 0; d < env_.dim; ++d) {
           lo.push_back(w.lo[d]);
           hi.push_back(w.hi[d]);
         }
-        walls.push_back({{"box lower [m]", lo}, {"box upper [m]", hi}, {"head H [m]", w.head}});
+        const double o = k < drained_out_.size() ? drained_out_[k] : 0.0;
+        const double q = k < drain_discharge_.size() ? drain_discharge_[k] : 0.0;
+        total_out += o;
+        total_rate += q;
+        walls.push_back({{"box lower [m]", lo},
+                         {"box upper [m]", hi},
+                         {"head H [m]", w.head},
+                         {std::string("water out") + volume, o},
+                         {std::string("discharge") + rate, q}});
       }
-      out["drained_walls"] = walls;
-      const bool plane = env_.dim == 2;
-      out[plane ? "water out through the drained walls [m3/m]"
-                : "water out through the drained walls [m3]"] = drained_out_;
-      out[plane ? "discharge through the drained walls at the end [m2/s]"
-                : "discharge through the drained walls at the end [m3/s]"] = drain_discharge_;
+      out["drained_walls (water out < 0: in)"] = walls;
+      out[std::string("water out through the drained walls") + volume] = total_out;
+      out[std::string("discharge through the drained walls") + rate] = total_rate;
+    }
+    if (drained_surface_) {
+      out[std::string("water out through the drained surface") + volume] = surface_out_;
+      out[std::string("discharge through the drained surface") + rate] = surface_discharge_;
     }
     out["flow sub-steps per step, mean"] =
         flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;

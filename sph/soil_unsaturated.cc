@@ -139,11 +139,11 @@ void SoilModule::check_particles(const ParticleSet& ps) const {
   }
 }
 
-double SoilModule::drained_wall_head(const double* b) const {
+int SoilModule::drained_wall_box(const double* b) const {
   const int D = env_.dim;
-  for (const DrainedWall& w : drained_walls_)
-    if (w.holds(b, D)) return w.head;
-  return std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < drained_walls_.size(); ++k)
+    if (drained_walls_[k].holds(b, D)) return static_cast<int>(k);
+  return -1;
 }
 
 }  // namespace geohazard::sph

@@ -108,6 +108,20 @@ void write_table(const std::string& path, const std::vector<std::string>& header
   core::write_file_atomically(path, s.str());
 }
 
+std::vector<std::array<double, 2>> read_phreatic_line(const std::string& output_dir) {
+  std::ifstream in(output_dir + "/fem/phreatic_line.csv");
+  std::vector<std::array<double, 2>> points;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    std::istringstream s(line);
+    std::array<double, 2> p{};
+    char comma = 0;
+    if (s >> p[0] >> comma >> p[1]) points.push_back(p);
+  }
+  return points;
+}
+
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
   if (x.empty() || at < x.front() || at > x.back()) return std::nan("");
   for (std::size_t k = 1; k < x.size(); ++k)

@@ -2,6 +2,7 @@
 /// Shared pieces of the verification drivers: run a scene at a resolution into a scratch
 /// directory and write a case table.
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -69,6 +70,9 @@ std::string setting(const std::string& key, double value);
 /// Writes rows as CSV with the header; values are written with 8 significant digits.
 void write_table(const std::string& path, const std::vector<std::string>& header,
                  const std::vector<std::vector<double>>& rows);
+
+/// Points x, z of the FEM stage's fem/phreatic_line.csv under a run's output directory.
+std::vector<std::array<double, 2>> read_phreatic_line(const std::string& output_dir);
 
 /// Linear interpolation of y(x) on sorted x; NaN outside the range.
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at);

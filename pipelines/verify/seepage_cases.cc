@@ -35,21 +35,6 @@ double seepage_seconds(const SeepageRun& r) {
   return r.record["seepage"]["wall time [s]"].get<double>();
 }
 
-/// Points x, z of fem/phreatic_line.csv.
-std::vector<std::array<double, 2>> read_phreatic_line(const std::string& dir) {
-  std::ifstream in(dir + "/fem/phreatic_line.csv");
-  std::vector<std::array<double, 2>> points;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
-    std::istringstream s(line);
-    std::array<double, 2> p{};
-    char comma = 0;
-    if (s >> p[0] >> comma >> p[1]) points.push_back(p);
-  }
-  return points;
-}
-
 }  // namespace
 
 /// Charny (1951): q = K (h1^2 - h2^2) / (2 L) exactly, for any L, though the phreatic surface

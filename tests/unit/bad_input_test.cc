@@ -164,6 +164,10 @@ const std::vector<BadCase> cases = {
     scene("drained_walls_no_head", "consolidating_column.prm",
           {"sph.soil.drained_walls", "': head H'"})
         .with_args({"--set", "sph.soil.drained_walls=0, 0, 1, 1: level 2"}),
+    scene("anisotropy_out_of_range", "consolidating_column.prm",
+          {"sph.soil.vertical_hydraulic_conductivity", "outside [0.01, 100]"})
+        .with_args({"--set", "sph.soil.hydraulic_conductivity=1e-5", "--set",
+                    "sph.soil.vertical_hydraulic_conductivity=1e-8"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

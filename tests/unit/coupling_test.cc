@@ -144,13 +144,15 @@ TEST(CouplingScene, BadStagesAndKeysNameTheKey) {
 
 TEST(CouplingScene, AConsolidatingRunoutTakesTheHydraulicsOfTheFemSeepage) {
   // The ash pond's FEM stage solves a steady seepage with each material's k_h, k_v and
-  // retention law: a consolidating runout carries them to its SPH materials (k the geometric
-  // mean, the ash's 1e-6 and 5e-7 m/s giving 7.07e-7 m/s), an undrained one does not, and a
-  // conflicting key names itself.
+  // retention law: a consolidating runout carries them to its SPH materials (the ash's k_h =
+  // 1e-6 and k_v = 5e-7 m/s; an isotropic dyke's k_v stays unset), an undrained one does not,
+  // and a conflicting key names itself.
   const std::string scene = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/ash-pond.prm";
   pipelines::Scene flowing(scene, {"sph.soil.pore_pressure=consolidating"});
   const auto& prm = flowing.parameters();
-  EXPECT_NEAR(prm.real("sph.soil.ash.hydraulic_conductivity"), std::sqrt(1e-6 * 5e-7), 1e-18);
+  EXPECT_EQ(prm.real("sph.soil.ash.hydraulic_conductivity"), 1e-6);
+  EXPECT_EQ(prm.real("sph.soil.ash.vertical_hydraulic_conductivity"), 5e-7);
+  EXPECT_EQ(prm.real("sph.soil.raise_dyke.vertical_hydraulic_conductivity"), 0.0);
   EXPECT_EQ(prm.text("sph.soil.ash.retention"), "van_genuchten");
   EXPECT_EQ(prm.real("sph.soil.ash.g_a"), 2.0);
   EXPECT_EQ(prm.real("sph.soil.starter_dyke.g_n"), 2.5);

@@ -10,8 +10,10 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/hdf5_file.h"
+#include "sph/anisotropic_darcy.h"
 #include "sph/kernels.h"
 #include "sph/soil.h"
 #include "tests/unit/soil_test_support.h"
@@ -63,6 +65,14 @@ FlowBlock flow_block(int n, const std::function<double(double, double)>& u_of,
   f.soil->initialize(f.block->ps);
   std::filesystem::remove(file);
   return f;
+}
+
+/// v as a scene value (std::to_string keeps six decimals only).
+std::string decimal(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
 }
 
 /// du/dt of the flow alone over one short step of a block at rest [Pa/s].
@@ -117,6 +127,134 @@ TEST(Soil, ConsolidatingFlowIsBrookshawsLaplacianOfThePiezometricPressure) {
     if (linear.block->interior(i, 3)) {
       EXPECT_NEAR(none[i], 0.0, 1e-6 * expected) << i;
     }
+}
+
+TEST(Soil, AnisotropicFlowIsTheTensorLaplacianOnTheLattice) {
+  // k_v = a k_h (sph/anisotropic_darcy.h): with phi = const + c_x x^2 + c_y y^2 the rate inside
+  // is K_f / gamma_w 2 (c_x k_h + c_y k_v), exact on the lattice up to the weight table's
+  // interpolation (1e-4), for a strongly and a mildly layered soil and one more conductive
+  // along gravity; a mixed phi = c x y gives no flow (K holds no xy part).
+  const int n = 16;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6;
+  const double cx = 1e6, cy = 4e5;
+  for (const double a : {0.1, 0.5, 3.0}) {
+    const std::map<std::string, std::string> keys = {
+        {"sph.soil.hydraulic_conductivity", "1e-6"},
+        {"sph.soil.vertical_hydraulic_conductivity", decimal(a * k)}};
+    FlowBlock quad = flow_block(
+        n,
+        [&](double x, double y) {
+          return gamma_w * (top - y) + cx * (x - 0.08) * (x - 0.08) + cy * (y - 0.08) * (y - 0.08);
+        },
+        keys, "flow_anisotropic");
+    const std::vector<double> rate = flow_rate(quad, 1e-7);
+    const double expected = K_f / gamma_w * 2 * (cx * k + cy * a * k);
+    int inside = 0;
+    for (std::size_t i = 0; i < quad.block->ps.size(); ++i) {
+      if (!quad.block->interior(i, 3)) continue;
+      EXPECT_NEAR(rate[i], expected, 1e-4 * expected) << "a = " << a << ", particle " << i;
+      ++inside;
+    }
+    EXPECT_EQ(inside, (n - 6) * (n - 6));
+    FlowBlock mixed = flow_block(
+        n,
+        [&](double x, double y) {
+          return 1e4 + gamma_w * (top - y) + cx * (x - 0.08) * (y - 0.08);  // u > 0: saturated
+        },
+        keys, "flow_anisotropic_mixed");
+    const std::vector<double> none = flow_rate(mixed, 1e-7);
+    for (std::size_t i = 0; i < mixed.block->ps.size(); ++i)
+      if (mixed.block->interior(i, 3)) {
+        EXPECT_NEAR(none[i], 0.0, 1e-6 * expected) << "a = " << a << ", particle " << i;
+      }
+  }
+}
+
+TEST(Soil, AnisotropicPairWeightsArePositiveAndIsotropicAtOne) {
+  // The weight must be positive for every k_v / k_h and direction (a negative pair weight lets
+  // a mode grow in the explicit sub-steps; Espanol & Revenga's is negative along gravity for
+  // k_h / k_v > 3), and exactly Brookshaw's at a = 1.
+  const Environment env = environment(2);
+  AnisotropicWeight weight;
+  const WendlandC2<2> kernel(env.h);
+  weight.calibrate(kernel, env.dp, 0.01 * env.h * env.h);
+  for (const double a : {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0})
+    for (double c2 = 0; c2 <= 1.0; c2 += 0.05) {
+      EXPECT_GT(weight(a, c2, 2), 0.0) << a << " " << c2;
+      const double espanol_revenga = 1.0 + 0.5 * (a - 1) * (4 * c2 - 1);
+      if (a < 1.0 / 3 && c2 == 1.0) EXPECT_LT(espanol_revenga, 0.0);
+    }
+  for (double c2 = 0; c2 <= 1.0; c2 += 0.1) EXPECT_NEAR(weight(1.0, c2, 2), 1.0, 1e-12);
+  // The weight's continuum moments are those of K (no lattice): the angular mean of m (1 - c^2)
+  // and m c^2 over the circle is 1/2 and a/2.
+  for (const double a : {0.1, 0.5, 4.0}) {
+    double across = 0, along = 0;
+    const int steps = 20000;
+    for (int s = 0; s < steps; ++s) {
+      const double t = 2 * M_PI * (s + 0.5) / steps, c2 = std::sin(t) * std::sin(t);
+      across += AnisotropicWeight::continuum(a, c2, 2) * (1 - c2) / steps;
+      along += AnisotropicWeight::continuum(a, c2, 2) * c2 / steps;
+    }
+    EXPECT_NEAR(across, 0.5, 1e-9) << a;
+    EXPECT_NEAR(along, 0.5 * a, 1e-9) << a;
+  }
+}
+
+TEST(Soil, AnisotropicFlowOnADisorderedArrangementErrsAsTheIsotropicOne) {
+  // Particles moved off the lattice by up to 0.05 dp (a body that has settled): Brookshaw's
+  // sum is then no longer exact (its error is of zeroth order in the disorder: the rates of a
+  // quadratic phi scatter by 9 % rms about the tensor Laplacian's, isotropic or not). The
+  // anisotropic weight must not make it much worse: for a = 1/2 its mean stays within 1 % of
+  // the isotropic sum's and its scatter within 1.25 times; for a = 1/10, 3 % and 2 times
+  // (docs/design.md has the figures up to 0.25 dp).
+  const int n = 20;
+  const double dp = 0.01, top = n * dp, gamma_w = 1000 * 9.81, K_f = 1e8, k = 1e-6;
+  const double cx = 1e6, cy = 1e6;
+  double iso_mean = 0, iso_rms = 0;
+  for (const double a : {1.0, 0.5, 0.1}) {
+    const std::map<std::string, std::string> keys = {
+        {"sph.soil.hydraulic_conductivity", "1e-6"},
+        {"sph.soil.vertical_hydraulic_conductivity", decimal(a * k)},
+        {"sph.soil.drained_surface", "false"}};  // the Laplacian alone
+    auto phi = [&](double x, double y) {
+      return gamma_w * (top - y) + cx * (x - 0.1) * (x - 0.1) + cy * (y - 0.1) * (y - 0.1);
+    };
+    FlowBlock f = flow_block(n, phi, keys, "flow_disordered");
+    double* x = f.block->ps.data(Field::position);
+    double* u = f.block->ps.data(Field::pore_pressure);
+    std::uint64_t state = 12345;
+    auto jitter = [&]() {  // uniform in [-0.05, 0.05] dp, the same sequence for every a
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5) * 0.1 * dp;
+    };
+    for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+      x[2 * i] += jitter();
+      x[2 * i + 1] += jitter();
+      u[i] = phi(x[2 * i], x[2 * i + 1]);
+    }
+    f.block->search();
+    const std::vector<double> rate = flow_rate(f, 1e-7);
+    const double expected = K_f / gamma_w * 2 * (cx * k + cy * a * k);
+    double mean = 0, square = 0;
+    int inside = 0;
+    for (std::size_t i = 0; i < f.block->ps.size(); ++i) {
+      if (!f.block->interior(i, 4)) continue;
+      mean += rate[i] / expected;
+      square += (rate[i] / expected - 1) * (rate[i] / expected - 1);
+      ++inside;
+    }
+    mean /= inside;
+    const double rms = std::sqrt(square / inside);
+    if (a == 1.0) {
+      iso_mean = mean;
+      iso_rms = rms;
+      EXPECT_NEAR(mean, 1.0, 0.02);
+      EXPECT_LT(rms, 0.15);
+      continue;
+    }
+    EXPECT_NEAR(mean, iso_mean, a >= 0.5 ? 0.01 : 0.03) << "a = " << a;
+    EXPECT_LT(rms, (a >= 0.5 ? 1.25 : 2.0) * iso_rms) << "a = " << a;
+  }
 }
 
 TEST(Soil, ADrainedFreeSurfaceHoldsTheWaterTableAndDrainsAnExcess) {
