@@ -319,12 +319,12 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
       shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
-      double c_down2 = 0;
+      double c_down2 = 0, own = 1;  // own: the weight at the particle's own a
       if (anisotropic) {
         double c_down = 0;
         for (int d = 0; d < D; ++d) c_down += down[d] * dx[d];
         c_down2 = c_down * c_down / r2;
-        const double own = weight_of(a_i, c_down2, D);
+        own = weight_of(a_i, c_down2, D);
         for (int d = 0; d < D; ++d) S1a[d] += own * w * dx[d];
       }
       double a_ij = a_i;
@@ -349,7 +349,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         }
       }
       *c = coefficient * 2.0 * k_ij * w;  // <= 0
-      if (anisotropic) *c *= weight_of(a_ij, c_down2, D);
+      if (anisotropic) *c *= a_ij == a_i ? own : weight_of(a_ij, c_down2, D);
       diag += *c;
       // phi_i - phi_j = (u_i - u_j) - rho_w g . x_ij; at a wall phi_i - phi_w with
       // phi_i = u_i - rho_w g . x_i.
