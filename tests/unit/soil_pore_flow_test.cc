@@ -178,13 +178,20 @@ TEST(Soil, AnisotropicPairWeightsArePositiveAndIsotropicAtOne) {
   AnisotropicWeight weight;
   const WendlandC2<2> kernel(env.h);
   weight.calibrate(kernel, env.dp, 0.01 * env.h * env.h);
+  int negative = 0;
   for (const double a : {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0})
-    for (double c2 = 0; c2 <= 1.0; c2 += 0.05) {
+    for (int s = 0; s <= 20; ++s) {
+      const double c2 = s / 20.0;
       EXPECT_GT(weight(a, c2, 2), 0.0) << a << " " << c2;
       const double espanol_revenga = 1.0 + 0.5 * (a - 1) * (4 * c2 - 1);
-      if (a < 1.0 / 3 && c2 == 1.0) EXPECT_LT(espanol_revenga, 0.0);
+      negative += espanol_revenga < 0 ? 1 : 0;
     }
-  for (double c2 = 0; c2 <= 1.0; c2 += 0.1) EXPECT_NEAR(weight(1.0, c2, 2), 1.0, 1e-12);
+  // It is negative where (4 c^2 - 1) (1 - a) > 2: along gravity for a < 1/3 (c^2 >= 0.8 for
+  // a = 0.01 and 0.03, >= 0.85 for a = 0.1, c^2 = 1 for a = 0.3: 5 + 5 + 4 + 1 of the
+  // directions sampled), across it for a > 3 (c^2 <= 0.15 for a = 10, <= 0.2 for a = 100:
+  // 4 + 5), never for 1/3 <= a <= 3.
+  EXPECT_EQ(negative, 24);
+  for (int s = 0; s <= 10; ++s) EXPECT_NEAR(weight(1.0, s / 10.0, 2), 1.0, 1e-12);
   // The weight's continuum moments are those of K (no lattice): the angular mean of m (1 - c^2)
   // and m c^2 over the circle is 1/2 and a/2.
   for (const double a : {0.1, 0.5, 4.0}) {
