@@ -85,9 +85,6 @@ class AnisotropicWeight {
     return continuum(a, c2, dim) * (alpha * (1.0 - c2) + beta * c2);
   }
 
-  double alpha(int p) const { return alpha_[p]; }
-  double beta(int p) const { return beta_[p]; }
-
  private:
   static constexpr int points = 401;                    ///< over log a, a = 1 the middle one
   static constexpr double log_lo = -4.605170185988091;  // ln(1e-2)

@@ -130,25 +130,25 @@ nlohmann::json SoilModule::report() const {
                                      : nlohmann::json("off");
       out["kozeny_carman, by material"] = kc;
     }
-    if (rainfall_ > 0) {
-      out["rainfall r [m/s]"] = rainfall_;
-      out[env_.dim == 2 ? "rain taken in [m3/m]" : "rain taken in [m3]"] = rain_taken_;
-    }
     const bool plane = env_.dim == 2;
     const char* volume = plane ? " [m3/m]" : " [m3]";
     const char* rate = plane ? " at the end [m2/s]" : " at the end [m3/s]";
+    if (rainfall_ > 0) {
+      out["rainfall r [m/s]"] = rainfall_;
+      out[std::string("rain taken in") + volume] = rain_taken_;
+    }
     if (!drained_walls_.empty()) {
       nlohmann::json walls = nlohmann::json::array();
       double total_out = 0, total_rate = 0;
-      for (std::size_t k = 0; k < drained_walls_.size(); ++k) {
-        const DrainedWall& w = drained_walls_[k];
+      for (std::size_t box = 0; box < drained_walls_.size(); ++box) {
+        const DrainedWall& w = drained_walls_[box];
         nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
         for (int d = 0; d < env_.dim; ++d) {
           lo.push_back(w.lo[d]);
           hi.push_back(w.hi[d]);
         }
-        const double o = k < drained_out_.size() ? drained_out_[k] : 0.0;
-        const double q = k < drain_discharge_.size() ? drain_discharge_[k] : 0.0;
+        const double o = box < drained_out_.size() ? drained_out_[box] : 0.0;
+        const double q = box < drain_discharge_.size() ? drain_discharge_[box] : 0.0;
         total_out += o;
         total_rate += q;
         walls.push_back({{"box lower [m]", lo},
