@@ -47,8 +47,23 @@ bool behind_walled_face(const TankGeometry& g, const double* x) {
   return behind;
 }
 
+/// True when x, whose closest point of the line is c, lies past an open end of it (along the
+/// end segment's direction, by more than a rounding of dp): the wall ends with its line.
+bool beyond_open_end(const Polyline& line, const ClosestPoint& c, const Point2& x, double dp) {
+  const long last = static_cast<long>(line.points.size()) - 1;
+  if (line.closed || !c.at_vertex || (c.vertex != 0 && c.vertex != last)) return false;
+  const Point2& end = line.points[c.vertex];
+  const Point2& before = line.points[c.vertex == 0 ? 1 : last - 1];
+  const double t[2] = {end[0] - before[0], end[1] - before[1]};
+  const double along = (x[0] - end[0]) * t[0] + (x[1] - end[1]) * t[1];
+  return along > 1e-9 * dp * std::hypot(t[0], t[1]);
+}
+
 /// The wall particles of the wall lines on the particle lattice: every lattice point (inside the
-/// tank, or past an open face) that lies behind a line within wall_layers spacings of it.
+/// tank, or past an open face) that lies behind a line within wall_layers spacings of it, and
+/// not past an open end of it. (The band behind the end's normal used to run on past the end
+/// by up to wall_layers spacings: at the toe of Charny's dam it walled the foot of the seepage
+/// face.)
 void lattice_line_walls(TankGeometry& g, double dp) {
   const double band = g.wall_layers * dp;
   std::set<std::pair<long, long>> taken;
@@ -68,8 +83,9 @@ void lattice_line_walls(TankGeometry& g, double dp) {
       for (long i = lo[0]; i <= hi[0]; ++i) {
         const double x[3] = {g.tank.lower[0] + (i + 0.5) * dp, g.tank.lower[1] + (j + 0.5) * dp, 0};
         if (behind_walled_face(g, x) || taken.count({i, j})) continue;
-        const double s = closest_point(line, {x[0], x[1]}).signed_distance;
-        if (s >= 0 || s < -band) continue;
+        const ClosestPoint c = closest_point(line, {x[0], x[1]});
+        const double s = c.signed_distance;
+        if (s >= 0 || s < -band || beyond_open_end(line, c, {x[0], x[1]}, dp)) continue;
         taken.emplace(i, j);
         g.line_walls.push_back({{x[0], x[1], 0.0}, static_cast<int>(k)});
       }

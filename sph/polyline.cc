@@ -321,7 +321,14 @@ WallImage wall_image(const Polyline& line, const Point2& x) {
   if (corner) {
     w.mirror = {-1, -1, 0};
   } else {
-    const Point2& n = c.normal;
+    // Inside a segment x - p lies along the segment's normal. At a smooth vertex or an open
+    // end it need not (behind an open end it may lie along the line): the mirror then reflects
+    // across the direction of x - p, so that it takes the image back to the particle,
+    // p + M (image - p) = x, as everywhere else. (A reflection across the segment's normal
+    // there put the pore flow's ghost of a wall particle beyond the toe of Charny's dam onto
+    // that of the particle beside the end: two ghosts of one soil particle at one place.)
+    Point2 n = c.normal;
+    if (c.at_vertex && c.distance > 1e-12) n = (1.0 / c.distance) * (x - c.p);
     w.mirror = {1 - 2 * n[0] * n[0], 1 - 2 * n[1] * n[1], -2 * n[0] * n[1]};
   }
   return w;

@@ -58,7 +58,9 @@ bool inside(const Polyline& polygon, const Point2& x);
 std::vector<Point2> wall_particles(const Polyline& line, double dp, int layers);
 
 /// The image of a wall particle at x and its mirror: image = 2 p - x with p the closest point
-/// of the line; mirror (xx, zz, xz) = I - 2 n n^T inside a segment, -I at a vertex.
+/// of the line; mirror (xx, zz, xz) = I - 2 n n^T inside a segment, -I at a corner, and
+/// I - 2 e e^T with e = (x - p) / |x - p| at a smooth vertex or an open end. In every case the
+/// mirror takes the image back to the particle: p + M (image - p) = x.
 struct WallImage {
   Point2 image{};
   std::array<double, 3> mirror{{1, 1, 0}};  ///< symmetric 2x2: xx, zz, xz [-]

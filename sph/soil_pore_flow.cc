@@ -196,6 +196,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   const double u_surface = surface_pore_pressure_;
   const double inv_interior = 1.0 / drained_interior_;
   const double least_depth = smallest_depth * env_.dp;
+  const double own_mirror2 = 0.25 * env_.dp * env_.dp;
   const std::vector<double>& shares = drained_shepard_;
   const std::vector<double>& depths = drained_depth_;
   // Only saturated pores (u > 0) carry the flow: an unsaturated particle (u <= 0, the suction
@@ -284,6 +285,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     const double k_i = unsaturated ? saturated_k(i) * kr[i] : conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
+    double shepard_drained = m[i] / rho[i] * w0;
     double diag = 0, constant = 0, shepard = m[i] / rho[i] * w0, S1[D] = {}, S1a[D] = {};
     const double a_i = table[material[i]].anisotropy;
     double* c = coef + flow_offset_[i];
@@ -293,7 +295,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       const bool wall_j = kind[j] == Kind::wall;
       if (wall_j && !inside[j]) continue;  // beyond the surface: missing
       if (wall_box && wall_j && wall_box[j] >= 0) boundary[i] = 1;
-      double dx[D], r2 = 0, gx = 0;
+      double dx[D], r2 = 0, gx = 0, r_share = -1;
       const std::uint32_t g = wall_j ? ghost[j] : no_ghost;
       if (g != no_ghost) {
         // The ghost: the reflection b + M (x_g - b) of the soil particle g through the wall
@@ -306,6 +308,29 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
             xg[a] += mirror[6 * j + voigt[a][c2]] * (x[D * g + c2] - b[c2]);
         }
         for (int d = 0; d < D; ++d) dx[d] = x[D * i + d] - xg[d];
+        // The drained surface's share takes the ghost of the wall particle's own mirror
+        // particle (within dp/2 of its image) at the wall particle moved by that particle's
+        // offset from the image, x_j + (x_g - image_j): the soil's own spacing continued into
+        // the wall. A soil that stands off a wall by a gap (it moved away under the seepage
+        // force, or the lattice is disordered) then keeps its full share there. At the
+        // mirrored places the ghosts of a gap d stand 2 d from the first row, and a gap of
+        // 0.02 dp already took the share below surface_share: the first row along the drained
+        // upstream face of Charny's dam (a gap of 0.04 dp at dp = 0.125 m) drained at u_s as a
+        // seepage face and took 12 % of q from the wall straight back out. A ghost that
+        // repeats another soil particle's (its image lies farther from the soil, as behind a
+        // column two particles wide) keeps its mirrored place. The rain keeps the mirrored
+        // share: its term 2 r (g^ . S1) is directional, so a gap beside a wall takes no rain,
+        // while the second row under a surface (0.981 of the interior's on the lattice,
+        // against surface_share) must keep its part of the rain where the soil has been
+        // squeezed between two walls.
+        double offset2 = 0, s2 = 0;
+        for (int d = 0; d < D; ++d) {
+          const double o = x[D * g + d] - image[D * j + d];
+          const double e = x[D * i + d] - (x[D * j + d] + o);
+          offset2 += o * o;
+          s2 += e * e;
+        }
+        if (offset2 < own_mirror2) r_share = std::sqrt(s2);
       } else {
         for (int d = 0; d < D; ++d) dx[d] = x[D * i + d] - x[D * j + d];
       }
@@ -314,10 +339,12 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         gx += gravity[d] * dx[d];
       }
       const double r = std::sqrt(r2);
-      if (r >= kernel.support()) continue;  // a ghost beyond the support
       const double V = g != no_ghost ? m[g] / rho[g] : m[j] / rho[j];
+      const double w_r = kernel.w(r);
+      shepard += V * w_r;
+      shepard_drained += V * (r_share >= 0 ? kernel.w(r_share) : w_r);
+      if (r >= kernel.support()) continue;  // a ghost beyond the support
       const double w = V * kernel.gradient_factor(r) * r2 / (r2 + eta2);
-      shepard += V * kernel.w(r);
       for (int d = 0; d < D; ++d) S1[d] += w * dx[d];
       double c_down2 = 0, own = 1;  // own: the weight at the particle's own a
       if (anisotropic) {
@@ -355,7 +382,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       // phi_i = u_i - rho_w g . x_i.
       constant += *c * -rho_w * (wall_j ? gxi : gx);
     }
-    const double share = shepard * inv_interior;
+    const double share = shepard * inv_interior, share_drained = shepard_drained * inv_interior;
     // An unsaturated particle under the surface (u < u_s) meets air there: no water leaves,
     // and rain comes in. The missing neighbours continue phi with the gradient of the Darcy
     // flux r g^ through the surface, grad phi = -gamma_w r g^ / (k k_rel); their part of the
@@ -363,9 +390,12 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     // lattice (laplacian_norm_); 0 where the surface faces sideways or down. A saturated
     // particle there drains at u_s (a seepage face, or the ponding of rain the soil cannot
     // take in).
-    const bool air_above = share < surface_share && u[i] < u_surface && (unsaturated_i || rain > 0);
+    // A particle at a surface by either share is closed to the air (a soil pressed against a
+    // wall may pass the drained share's test alone; it must not drain in there with u < u_s).
+    const bool air_above = (share < surface_share || share_drained < surface_share) &&
+                           u[i] < u_surface && (unsaturated_i || rain > 0);
     if (air_above) {
-      if (rain > 0) {
+      if (rain > 0 && share < surface_share) {
         // Anisotropic: the flux r g^ is carried by grad phi = -gamma_w r g^ / k_v.
         double gs = 0;
         for (int d = 0; d < D; ++d) gs += gravity[d] * (anisotropic ? S1a[d] / a_i : S1[d]);
@@ -373,16 +403,17 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         constant += taken;
         rain_in[i] = m[i] / rho[i] * taken;
       }
-    } else if (drained && share < surface_share) {
+    } else if (drained && share_drained < surface_share) {
       // The depth below the surface from the lattice rows' Shepard sums: linear between two
       // rows, and towards 0 above the top row.
+      const double sd = share_drained;
       double depth = depths.back();
-      if (share <= shares.front()) {
-        depth = depths.front() * share / shares.front();
+      if (sd <= shares.front()) {
+        depth = depths.front() * sd / shares.front();
       } else {
         for (std::size_t k = 1; k < shares.size(); ++k)
-          if (share < shares[k]) {
-            const double t = (share - shares[k - 1]) / (shares[k] - shares[k - 1]);
+          if (sd < shares[k]) {
+            const double t = (sd - shares[k - 1]) / (shares[k] - shares[k - 1]);
             depth = depths[k - 1] + t * (depths[k] - depths[k - 1]);
             break;
           }

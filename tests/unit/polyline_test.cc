@@ -200,3 +200,32 @@ TEST(Polyline, WallImagesMirrorInTheLineAndThroughCorners) {
   EXPECT_NEAR(c.image[1], 0.02, 1e-15);
   EXPECT_EQ(c.mirror, (std::array<double, 3>{-1, -1, 0}));
 }
+
+TEST(Polyline, EveryWallParticleIsTheMirrorOfItsImage) {
+  // A ground line with two open ends, a corner and a concave bend in 10 degree steps. Each
+  // wall particle's image mirrored through the surface point p = (x + image) / 2 is the
+  // particle itself, behind the smooth vertices too (where x - p need not lie along their
+  // mean normal), so no two wall particles stand for one reflected point.
+  std::vector<double> xy = {-1, 1, 0, 0};
+  for (int k = 1; k <= 6; ++k) {
+    const double a = (-90 + 10 * k) * pi / 180;
+    xy.push_back(1 + std::cos(a));
+    xy.push_back(1 + std::sin(a));
+  }
+  const Polyline line = make_polyline(xy);
+  const double dp = 0.05;
+  int off_normal = 0;
+  for (const Point2& x : wall_particles(line, dp, 3)) {
+    const WallImage w = wall_image(line, x);
+    const Point2 p{0.5 * (x[0] + w.image[0]), 0.5 * (x[1] + w.image[1])};
+    const Point2 v{w.image[0] - p[0], w.image[1] - p[1]};
+    const auto& M = w.mirror;
+    EXPECT_NEAR(p[0] + M[0] * v[0] + M[2] * v[1], x[0], 1e-12);
+    EXPECT_NEAR(p[1] + M[2] * v[0] + M[1] * v[1], x[1], 1e-12);
+    // The reflection across the vertex's mean normal would miss the particle here.
+    const ClosestPoint c = closest_point(line, x);
+    const double along = std::abs(c.normal[1] * v[0] - c.normal[0] * v[1]);
+    off_normal += c.at_vertex && along > 1e-6;
+  }
+  EXPECT_GT(off_normal, 0);
+}
