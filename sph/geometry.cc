@@ -62,8 +62,8 @@ bool beyond_open_end(const Polyline& line, const ClosestPoint& c, const Point2& 
 /// The wall particles of the wall lines on the particle lattice: every lattice point (inside the
 /// tank, or past an open face) that lies behind a line within wall_layers spacings of it, and
 /// not past an open end of it. (The band behind the end's normal used to run on past the end
-/// by up to wall_layers spacings: at the toe of Charny's dam it walled the foot of the seepage
-/// face.)
+/// by up to wall_layers spacings: at the toe of Charny's dam it stood beside the foot of the
+/// seepage face, and its ghosts doubled the toe's drained conductance.)
 void lattice_line_walls(TankGeometry& g, double dp) {
   const double band = g.wall_layers * dp;
   std::set<std::pair<long, long>> taken;
