@@ -323,14 +323,16 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
         // while the second row under a surface (0.981 of the interior's on the lattice,
         // against surface_share) must keep its part of the rain where the soil has been
         // squeezed between two walls.
-        double offset2 = 0, s2 = 0;
-        for (int d = 0; d < D; ++d) {
-          const double o = x[D * g + d] - image[D * j + d];
-          const double e = x[D * i + d] - (x[D * j + d] + o);
-          offset2 += o * o;
-          s2 += e * e;
+        if (drained) {  // the share is used by the drained surface only
+          double offset2 = 0, s2 = 0;
+          for (int d = 0; d < D; ++d) {
+            const double o = x[D * g + d] - image[D * j + d];
+            const double e = x[D * i + d] - (x[D * j + d] + o);
+            offset2 += o * o;
+            s2 += e * e;
+          }
+          if (offset2 < own_mirror2) r_share = std::sqrt(s2);
         }
-        if (offset2 < own_mirror2) r_share = std::sqrt(s2);
       } else {
         for (int d = 0; d < D; ++d) dx[d] = x[D * i + d] - x[D * j + d];
       }
@@ -406,14 +408,13 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     } else if (drained && share_drained < surface_share) {
       // The depth below the surface from the lattice rows' Shepard sums: linear between two
       // rows, and towards 0 above the top row.
-      const double sd = share_drained;
       double depth = depths.back();
-      if (sd <= shares.front()) {
-        depth = depths.front() * sd / shares.front();
+      if (share_drained <= shares.front()) {
+        depth = depths.front() * share_drained / shares.front();
       } else {
         for (std::size_t k = 1; k < shares.size(); ++k)
-          if (sd < shares[k]) {
-            const double t = (sd - shares[k - 1]) / (shares[k] - shares[k - 1]);
+          if (share_drained < shares[k]) {
+            const double t = (share_drained - shares[k - 1]) / (shares[k] - shares[k - 1]);
             depth = depths[k - 1] + t * (depths[k] - depths[k - 1]);
             break;
           }
