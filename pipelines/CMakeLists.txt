@@ -36,6 +36,7 @@ add_library(geohazard_pipelines
   verify/terzaghi.cc
   verify/rainfall_column.cc
   verify/charny_sph.cc
+  verify/ogata_banks.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc
   verify/k0_column.cc

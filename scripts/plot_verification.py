@@ -20,6 +20,8 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
   column-collapse-rough-separation.csv  the same for the rough base with separation
   terzaghi.csv                       -> terzaghi.png (U(T_v) from the pore pressure and the
                                         settlement, and the isochrones, against the series)
+  ogata-banks-profile.csv            -> ogata-banks-profile.png (c(x) at the finest level of
+                                        each variant against the closed form)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -57,7 +59,8 @@ KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.
                 "hydrostatic.csv", "fem-slope.csv", "bui-collapse-profile.csv",
                 "bui-collapse-failure-line.csv",
                 "fem-charny.csv", "fem-kozeny.csv", "k0-column-profile.csv",
-                "column-collapse.csv", "column-collapse-rough-separation.csv"}
+                "column-collapse.csv", "column-collapse-rough-separation.csv",
+                "ogata-banks-profile.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
@@ -634,6 +637,28 @@ def plot_generic(directory, path):
     save(fig, directory, name + "-error.png")
 
 
+def plot_ogata_banks_profile(directory):
+    t = read(directory, "ogata-banks-profile.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/ogata_banks.cc): variant, x, c / c0, c / c0 exact.
+    names = {0: "plain", 1: "sorption, R_d = 2", 2: "decay, lambda = 1e-4 1/s"}
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for v, marker in zip(range(3), "os^"):
+        rows = t.col(0) == v
+        if not rows.any():
+            continue
+        x, c, exact = t.col(1)[rows], t.col(2)[rows], t.col(3)[rows]
+        line, = ax.plot(x, exact, "-", lw=1, label=names[v] + ", closed form")
+        ax.plot(x[::3], c[::3], marker, ms=3, mfc="none", color=line.get_color(),
+                label=names[v] + ", SPH")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("c / c0 at t = 1e4 s")
+    ax.set_title("Ogata & Banks: v = 1e-5 m/s, D = 1e-7 m2/s (finest level)")
+    ax.legend(fontsize=7)
+    save(fig, directory, "ogata-banks-profile.png")
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         sys.stderr.write(__doc__)
@@ -655,6 +680,7 @@ def main(argv):
     plot_column_collapse(directory)
     plot_column_collapse(directory, "column-collapse-rough-separation", ", rough base, separation")
     plot_terzaghi(directory)
+    plot_ogata_banks_profile(directory)
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

@@ -19,6 +19,8 @@ add_library(geohazard_sph
   sph_stage.cc
   runout.cc
   stability.cc
+  transport.cc
+  wall_boxes.cc
   wall_guard.cc
   water.cc
 )

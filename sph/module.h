@@ -83,6 +83,9 @@ class Module {
   virtual void check_particles(const ParticleSet& /*particles*/) const {}
   /// Materials in the module's table: a particle's material index must lie below this.
   virtual int n_materials() const { return 1; }
+  /// False for a module whose particles stand still (a fixed porous medium carrying a solute):
+  /// the stage then neither moves them nor puts the body force on them.
+  virtual bool moves() const { return true; }
 };
 
 /// Declares the keys of every registered module.

@@ -185,6 +185,7 @@ void NeighbourList::fill(Lists& lists, const ParticleSet& ps, const ParticleSet&
 }
 
 void NeighbourList::build(const ParticleSet& ps, const CellGrid& grid, double radius) {
+  ++builds_;
   const int dim = ps.dim();
   const double* x = ps.data(Field::position);
   const std::int32_t* kind = ps.kind();
@@ -210,6 +211,7 @@ void NeighbourList::build(const ParticleSet& ps, const CellGrid& grid, double ra
 
 void NeighbourList::build_cross(const ParticleSet& ps, const ParticleSet& other,
                                 const CellGrid& other_grid, double radius) {
+  ++builds_;
   const int dim = ps.dim();
   const double* x = ps.data(Field::position);
   const std::int32_t* kind = ps.kind();

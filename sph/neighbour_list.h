@@ -35,6 +35,9 @@ class NeighbourList {
   /// when the particles carry no Field::wall_image).
   const std::uint32_t* image_begin(std::size_t i) const { return images_.begin(i); }
   const std::uint32_t* image_end(std::size_t i) const { return images_.end(i); }
+  /// How often the lists were built: a module that keeps per-entry coefficients while its
+  /// particles stand still recomputes them when this changes.
+  std::size_t builds() const { return builds_; }
   /// Total number of entries of the own lists (image lists not counted).
   std::size_t n_entries() const;
   /// Bytes held by the lists.
@@ -64,6 +67,7 @@ class NeighbourList {
   void fill(Lists& lists, const ParticleSet& particles, const ParticleSet& candidates,
             double radius, Centre centre, Ranges ranges);
   Lists own_, images_;
+  std::size_t builds_ = 0;
 };
 
 }  // namespace geohazard::sph

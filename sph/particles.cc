@@ -26,6 +26,8 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"wall_image", "m", 0, true, true},
     {"initial_position", "m", 0, true, true},
     {"pore_pressure", "Pa", 1, true, true},
+    {"concentration", "-", 1, true, true},
+    {"darcy_flux", "m/s", 0, true, true},
 }};
 }  // namespace
 

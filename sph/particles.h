@@ -13,31 +13,33 @@ namespace geohazard::sph {
 /// Every particle field the SPH stage knows. Vector fields have `dim` components, tensors six
 /// (xx, yy, zz, xy, yz, xz: full 3D symmetric, so plane strain keeps sigma_zz).
 enum class Field : int {
-  position,       ///< x [m]
-  velocity,       ///< v [m/s]
-  mass,           ///< m [kg] (2D: per metre of thickness, kg/m)
-  density,        ///< rho [kg/m3]
-  pressure,       ///< p [Pa]
-  acceleration,   ///< dv/dt [m/s2], rate of the last force evaluation
-  density_rate,   ///< drho/dt [kg/m3/s], rate of the last configuration pass
-  wall_velocity,  ///< velocity a wall particle lends its fluid neighbours (no-slip water walls:
-                  ///< the extrapolated fluid velocity mirrored; free-slip soil walls: the
-                  ///< soil velocity at the wall image, reflected) [m/s]
-  stress,         ///< effective stress sigma' [Pa], tension positive, 6 components
-  plastic_strain, ///< accumulated deviatoric plastic strain eps_p [-]
+  position,        ///< x [m]
+  velocity,        ///< v [m/s]
+  mass,            ///< m [kg] (2D: per metre of thickness, kg/m)
+  density,         ///< rho [kg/m3]
+  pressure,        ///< p [Pa]
+  acceleration,    ///< dv/dt [m/s2], rate of the last force evaluation
+  density_rate,    ///< drho/dt [kg/m3/s], rate of the last configuration pass
+  wall_velocity,   ///< velocity a wall particle lends its fluid neighbours (no-slip water walls:
+                   ///< the extrapolated fluid velocity mirrored; free-slip soil walls: the
+                   ///< soil velocity at the wall image, reflected) [m/s]
+  stress,          ///< effective stress sigma' [Pa], tension positive, 6 components
+  plastic_strain,  ///< accumulated deviatoric plastic strain eps_p [-]
   volumetric_plastic_strain,  ///< accumulated volumetric plastic strain eps_p,v [-]
-  separation_strain,  ///< open volumetric strain of the soil skeleton from tension and apex
-                      ///< returns, closed first by a later compression [-]
+  separation_strain,          ///< open volumetric strain of the soil skeleton from tension and apex
+                              ///< returns, closed first by a later compression [-]
   velocity_gradient,  ///< dv_a/dx_b [1/s], 9 components row-major, of the last configuration pass
   kernel_correction,  ///< kernel-gradient correction matrix L_i [-], 9 components row-major
   artificial_stress,  ///< artificial stress R_i [m2/s2] (Gray et al. 2001), 6 components
-  wall_mirror,    ///< the orthogonal reflection M a wall particle's image is taken with, 6
-                  ///< components (symmetric): diag(+-1) behind tank faces, I - 2 n n^T behind a
-                  ///< wall line, -I behind a corner [-]
-  wall_image,     ///< mirror image of a wall particle in the wall behind which it lies [m]
-  initial_position,  ///< where the particle was at t = 0 [m], for the runout (sph/runout.h)
-  pore_pressure,  ///< pore pressure u carried by a soil particle [Pa], compression positive
-                  ///< (then Field::stress is the total stress sigma' - u I)
+  wall_mirror,        ///< the orthogonal reflection M a wall particle's image is taken with, 6
+                      ///< components (symmetric): diag(+-1) behind tank faces, I - 2 n n^T behind a
+                      ///< wall line, -I behind a corner [-]
+  wall_image,         ///< mirror image of a wall particle in the wall behind which it lies [m]
+  initial_position,   ///< where the particle was at t = 0 [m], for the runout (sph/runout.h)
+  pore_pressure,      ///< pore pressure u carried by a soil particle [Pa], compression positive
+                      ///< (then Field::stress is the total stress sigma' - u I)
+  concentration,      ///< solute concentration c relative to the scene's reference c_0 [-]
+  darcy_flux,         ///< Darcy flux q of the pore water through a fixed porous medium [m/s]
   count
 };
 

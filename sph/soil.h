@@ -28,6 +28,7 @@
 #include "sph/anisotropic_darcy.h"
 #include "sph/module.h"
 #include "sph/soil_law.h"
+#include "sph/wall_boxes.h"
 
 namespace geohazard::sph {
 
@@ -246,18 +247,9 @@ class SoilModule : public Module {
   /// follow the direction of each pair against gravity (sph/anisotropic_darcy.h).
   bool anisotropic_ = false;
   AnisotropicWeight anisotropic_weight_;
-  /// sph.soil.drained_walls: boxes [lo, hi] of wall surface points held at a total head [m].
-  struct DrainedWall {
-    double lo[3], hi[3];
-    double head;
-    /// Whether the box holds point b (dim coordinates).
-    bool holds(const double* b, int dim) const {
-      for (int d = 0; d < dim; ++d)
-        if (b[d] < lo[d] || b[d] > hi[d]) return false;
-      return true;
-    }
-  };
-  std::vector<DrainedWall> drained_walls_;
+  /// sph.soil.drained_walls: boxes [lo, hi] of wall surface points held at a total head [m]
+  /// (WallBox::value).
+  std::vector<WallBox> drained_walls_;
   std::vector<double> flow_theta_;  ///< theta of the unsaturated particles within a step [-]
   /// The water balance of the flow (2D: per metre of thickness): rain taken in since the
   /// start [m3] and the step's rain rate [m3/s]; per drained wall box and through the drained

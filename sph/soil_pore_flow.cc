@@ -166,7 +166,7 @@ void SoilModule::wall_image_phi(const ParticleSet& ps, const NeighbourList& nl, 
         wall_box_[i] = drained_wall_box(b);
       }
       if (wall_box_[i] >= 0)
-        wall_phi[i] = 2 * gamma_w * drained_walls_[wall_box_[i]].head - wall_phi[i];
+        wall_phi[i] = 2 * gamma_w * drained_walls_[wall_box_[i]].value - wall_phi[i];
     }
   }
 }

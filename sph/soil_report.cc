@@ -141,7 +141,7 @@ nlohmann::json SoilModule::report() const {
       nlohmann::json walls = nlohmann::json::array();
       double total_out = 0, total_rate = 0;
       for (std::size_t box = 0; box < drained_walls_.size(); ++box) {
-        const DrainedWall& w = drained_walls_[box];
+        const WallBox& w = drained_walls_[box];
         nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
         for (int d = 0; d < env_.dim; ++d) {
           lo.push_back(w.lo[d]);
@@ -153,7 +153,7 @@ nlohmann::json SoilModule::report() const {
         total_rate += q;
         walls.push_back({{"box lower [m]", lo},
                          {"box upper [m]", hi},
-                         {"head H [m]", w.head},
+                         {"head H [m]", w.value},
                          {std::string("water out") + volume, o},
                          {std::string("discharge") + rate, q}});
       }

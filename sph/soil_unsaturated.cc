@@ -59,52 +59,7 @@ double SoilModule::pore_pressure_at(const SoilMaterial& m, double theta, double 
 
 void SoilModule::read_drained_walls(const core::Parameters& prm) {
   const std::string key = "sph.soil.drained_walls";
-  const std::string text = prm.text(key);
-  const int D = env_.dim;
-  std::stringstream entries(text);
-  std::string entry;
-  while (std::getline(entries, entry, ';')) {
-    if (entry.find_first_not_of(" \t") == std::string::npos) continue;
-    const std::size_t colon = entry.find(':');
-    auto fail = [&](const std::string& why) {
-      throw core::InputError(prm.source_file(), key, "entry '" + entry + "': " + why);
-    };
-    if (colon == std::string::npos) fail("expected 'x0, y0, x1, y1: head H'");
-    std::vector<double> box;
-    {
-      std::stringstream coords(entry.substr(0, colon));
-      std::string c;
-      while (std::getline(coords, c, ',')) {
-        std::size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(c, &used);
-        } catch (const std::exception&) {
-          fail("'" + c + "' is not a number");
-        }
-        if (c.find_first_not_of(" \t", used) != std::string::npos)
-          fail("'" + c + "' is not a number");
-        box.push_back(v);
-      }
-    }
-    if (static_cast<int>(box.size()) != 2 * D)
-      fail("a box needs " + std::to_string(2 * D) + " coordinates in " + std::to_string(D) +
-           "D (x0, y0" + (D == 3 ? std::string(", z0") : std::string()) + ", x1, y1" +
-           (D == 3 ? std::string(", z1") : std::string()) + ")");
-    std::stringstream rest(entry.substr(colon + 1));
-    std::string word, tail;
-    double head = 0;
-    if (!(rest >> word) || word != "head" || !(rest >> head) || (rest >> tail))
-      fail("expected ': head H' with the total head H [m]");
-    if (!std::isfinite(head)) fail("the head must be finite");
-    DrainedWall w{};
-    for (int d = 0; d < D; ++d) {
-      w.lo[d] = std::min(box[d], box[D + d]);
-      w.hi[d] = std::max(box[d], box[D + d]);
-    }
-    w.head = head;
-    drained_walls_.push_back(w);
-  }
+  drained_walls_ = read_wall_boxes(prm, key, env_.dim, {"head"}, "H", "the total head [m]");
   if (!drained_walls_.empty() && pore_ != PorePressure::consolidating &&
       prm.text("sph.soil.pore_pressure") != "consolidating")
     throw core::InputError(prm.source_file(), key,
@@ -113,30 +68,8 @@ void SoilModule::read_drained_walls(const core::Parameters& prm) {
 }
 
 void SoilModule::check_particles(const ParticleSet& ps) const {
-  if (drained_walls_.empty()) return;
-  const int D = env_.dim;
-  const double* x = ps.data(Field::position);
-  const double* image = ps.has(Field::wall_image) ? ps.data(Field::wall_image) : nullptr;
-  for (std::size_t k = 0; k < drained_walls_.size(); ++k) {
-    const DrainedWall& w = drained_walls_[k];
-    std::size_t held = 0;
-    for (std::size_t i = 0; image && i < ps.size(); ++i) {
-      if (ps.kind()[i] != Kind::wall) continue;
-      double b[3] = {};
-      wall_surface_point(x, image, i, D, b);
-      held += w.holds(b, D) ? 1 : 0;
-    }
-    if (held == 0) {
-      std::ostringstream m;
-      m << "box " << k + 1 << " (";
-      for (int d = 0; d < D; ++d) m << (d ? ", " : "") << w.lo[d];
-      for (int d = 0; d < D; ++d) m << ", " << w.hi[d];
-      m << ": head " << w.head
-        << ") holds the wall surface of no wall particle: it would drain nothing (the wall "
-           "surface lies midway between a wall particle and its mirror image)";
-      throw core::InputError(source_file_, "sph.soil.drained_walls", m.str());
-    }
-  }
+  check_wall_boxes_hold_walls(drained_walls_, ps, source_file_, "sph.soil.drained_walls",
+                              "would drain nothing");
 }
 
 int SoilModule::drained_wall_box(const double* b) const {

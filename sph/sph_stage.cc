@@ -30,7 +30,8 @@ using core::seconds_since;
 
 const char* const visual_field_options =
     "velocity|pressure|density|mass|acceleration|density_rate|stress|plastic_strain|"
-    "volumetric_plastic_strain|separation_strain|pore_pressure|id|kind|material";
+    "volumetric_plastic_strain|separation_strain|pore_pressure|concentration|darcy_flux|id|kind|"
+    "material";
 
 std::string field_label(Field f) {
   return std::string(field_info(f).name) + " [" + field_info(f).unit + "]";
@@ -224,6 +225,8 @@ std::vector<std::string> SphStage::fields() const {
 std::size_t SphStage::sort_and_search() {
   std::size_t removed = 0;
   for (auto& b : bodies_) {
+    // A body that stands still keeps its order and its lists from the first search.
+    if (!b.module->moves() && b.neighbours.builds() > 0) continue;
     const double t0 = omp_get_wtime();
     removed += b.grid.sort(b.particles);
     const double t1 = omp_get_wtime();
@@ -250,6 +253,7 @@ void SphStage::compute_forces() {
   const int dim = env_.dim;
   const auto g = env_.gravity;
   for (auto& b : bodies_) {
+    if (!b.module->moves()) continue;
     const std::size_t n = b.particles.n_active();
     double* a = b.particles.data(Field::acceleration);
     const std::int32_t* kind = b.particles.kind();
@@ -293,6 +297,7 @@ void SphStage::advance(double dt) {
   const double t_start = omp_get_wtime();
   auto kick = [&] {
     for (auto& b : bodies_) {
+      if (!b.module->moves()) continue;
       const std::size_t n = b.particles.n_active();
       double* v = b.particles.data(Field::velocity);
       const double* a = b.particles.data(Field::acceleration);
@@ -305,6 +310,7 @@ void SphStage::advance(double dt) {
   };
   kick();
   for (auto& b : bodies_) {
+    if (!b.module->moves()) continue;
     const std::size_t n = b.particles.n_active();
     double* x = b.particles.data(Field::position);
     const double* v = b.particles.data(Field::velocity);
@@ -315,7 +321,8 @@ void SphStage::advance(double dt) {
         for (int d = 0; d < dim; ++d) x[dim * i + d] += dt * v[dim * i + d];
   }
   std::size_t put_back = 0;
-  for (auto& b : bodies_) put_back += wall_guard_->apply(b.particles);
+  for (auto& b : bodies_)
+    if (b.module->moves()) put_back += wall_guard_->apply(b.particles);
   loop_.n_put_back += static_cast<std::int64_t>(put_back);
   put_backs_.add(put_back, loop_.step + 1, loop_.time + dt);
   double t = omp_get_wtime();

@@ -34,6 +34,7 @@ int verify_saturated_column(const VerifyOptions& options);
 int verify_pond_column(const VerifyOptions& options);
 int verify_rainfall_column(const VerifyOptions& options);
 int verify_charny_sph(const VerifyOptions& options);
+int verify_ogata_banks(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -129,6 +130,10 @@ const std::vector<VerificationCase>& verification_cases() {
        "(isotropic and k_v = k_h / 4); the discharge against Charny's and the phreatic "
        "surface against the FEM stage's",
        verify_charny_sph},
+      {"ogata-banks",
+       "solute transport: a front advected and dispersed into a fixed porous medium "
+       "(plain, with linear sorption, with first-order decay) against Ogata & Banks (1961)",
+       verify_ogata_banks},
   };
   return cases;
 }

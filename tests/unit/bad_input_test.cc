@@ -168,6 +168,26 @@ const std::vector<BadCase> cases = {
           {"sph.soil.vertical_hydraulic_conductivity", "outside [0.01, 100]"})
         .with_args({"--set", "sph.soil.hydraulic_conductivity=1e-5", "--set",
                     "sph.soil.vertical_hydraulic_conductivity=1e-8"}),
+    // The solute transport module.
+    scene("transport_transverse_above_longitudinal", "transport_strip.prm",
+          {"sph.transport.transverse_dispersivity", "exceeds alpha_L"})
+        .with_args({"--set", "sph.transport.transverse_dispersivity=0.1"}),
+    scene("transport_no_transverse_dispersion", "transport_strip.prm",
+          {"sph.transport.transverse_dispersivity", "no transverse"})
+        .with_args({"--set", "sph.transport.longitudinal_dispersivity=0.1", "--set",
+                    "sph.transport.molecular_diffusion=0"}),
+    scene("transport_boundary_on_no_wall", "transport_strip.prm",
+          {"sph.transport.boundaries", "box 1", "no wall particle"})
+        .with_args({"--set", "sph.transport.boundaries=0.1, 0.01, 0.2, 0.02: fixed 1"}),
+    scene("transport_boundary_unknown_kind", "transport_strip.prm",
+          {"sph.transport.boundaries", "': fixed C' or ': open C'"})
+        .with_args({"--set", "sph.transport.boundaries=-1, -1, 0, 1: inflow 1"}),
+    scene("transport_boundary_negative", "transport_strip.prm",
+          {"sph.transport.boundaries", "below 0"})
+        .with_args({"--set", "sph.transport.boundaries=-1, -1, 0, 1: fixed -1"}),
+    scene("transport_flow_through_a_wall", "transport_strip.prm",
+          {"sph.transport.darcy_flux", "crosses the impermeable wall"})
+        .with_args({"--set", "sph.transport.boundaries="}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

@@ -1,0 +1,152 @@
+#include "pipelines/verify/ogata_banks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/log.h"
+#include "pipelines/scene.h"
+#include "pipelines/verify/case_runner.h"
+#include "sph/transport.h"
+
+namespace geohazard::pipelines {
+
+namespace {
+/// Target of the issue: the L2 error below 1 % at the finest level.
+constexpr double target = 0.01;
+constexpr double end_time = 1e4;     ///< t of the comparison [s]
+constexpr double sorption_R = 2;     ///< the sorption variant's R_d
+constexpr double decay_rate = 1e-4;  ///< the decay variant's lambda [1/s]
+const char* const variant_names[] = {"plain", "sorption", "decay"};
+}  // namespace
+
+double erfcx(double z) {
+  if (z < 10) return std::exp(z * z) * std::erfc(z);
+  // The asymptotic series: its first omitted term is below 1e-7 of the sum from z = 10.
+  const double u = 1 / (2 * z * z);
+  return (1 - u * (1 - 3 * u * (1 - 5 * u * (1 - 7 * u)))) / (z * std::sqrt(M_PI));
+}
+
+double ogata_banks(double x, double t, double v, double D, double R, double lambda) {
+  const double vr = v / R, Dr = D / R;
+  const double u = vr * std::sqrt(1 + 4 * lambda * Dr / (vr * vr));
+  const double s = 2 * std::sqrt(Dr * t);
+  const double first = 0.5 * std::exp((vr - u) * x / (2 * Dr)) * std::erfc((x - u * t) / s);
+  const double z = (x + u * t) / s;
+  const double second = 0.5 * std::exp((vr + u) * x / (2 * Dr) - z * z) * erfcx(z);
+  return first + second;
+}
+
+OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
+                                      OgataBanksVariant variant) {
+  const double dp = 0.01 / std::pow(2.0, level);
+  const std::string name = variant_names[static_cast<int>(variant)];
+  std::vector<std::string> overrides = {setting("sph.dp", dp)};
+  const std::string scene_file = options.scenes_dir + "/ogata-banks.prm";
+  if (variant == OgataBanksVariant::sorption) {
+    // K_d = (R_d - 1) n / rho_b with the scene's porosity and bulk density.
+    const Scene scene(scene_file, overrides);
+    const double prm_porosity = scene.parameters().real("sph.transport.porosity");
+    const double prm_bulk_density = scene.parameters().real("sph.transport.bulk_density");
+    overrides.push_back(setting("sph.transport.distribution_coefficient",
+                                (sorption_R - 1) * prm_porosity / prm_bulk_density));
+  }
+  if (variant == OgataBanksVariant::decay)
+    overrides.push_back(setting("sph.transport.decay_rate", decay_rate));
+  const CaseRun run = run_case(options, scene_file, overrides,
+                               "ogata-banks-" + name + "-level" + std::to_string(level));
+  const sph::SphStage& stage = *run.scene->sph_stage();
+  const auto& prm = run.scene->parameters();
+  const auto& transport = dynamic_cast<const sph::TransportModule&>(stage.module(0));
+  const double n = transport.porosity();
+  const double v = prm.tuples("sph.transport.darcy_flux")[0][0] / n;
+  const double D = prm.real("sph.transport.molecular_diffusion");
+  const double R = transport.retardation(), lambda = prm.real("sph.transport.decay_rate");
+  const double t = run.result.time;
+  const auto& ps = stage.particles();
+  const double* x = ps.data(sph::Field::position);
+  const double* c = ps.data(sph::Field::concentration);
+  const double height = prm.tuples("geometry.tank")[0][3];
+  OgataBanksLevel out;
+  out.variant = name;
+  out.result = level_result(run, level, dp);
+  double e2 = 0, x2 = 0;
+  out.c_min = 1e300;
+  out.c_max = -1e300;
+  struct Point {
+    double x, c, exact;
+  };
+  std::vector<Point> row;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double exact = ogata_banks(x[2 * i], t, v, D, R, lambda);
+    e2 += (c[i] - exact) * (c[i] - exact);
+    x2 += exact * exact;
+    out.max_error = std::max(out.max_error, std::abs(c[i] - exact));
+    out.c_min = std::min(out.c_min, c[i]);
+    out.c_max = std::max(out.c_max, c[i]);
+    if (std::abs(x[2 * i + 1] - (std::floor(0.5 * height / dp) + 0.5) * dp) < 0.25 * dp)
+      row.push_back({x[2 * i], c[i], exact});
+  }
+  std::sort(row.begin(), row.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
+  for (const auto& p : row) {
+    out.x.push_back(p.x);
+    out.c.push_back(p.c);
+    out.exact.push_back(p.exact);
+  }
+  out.l2_error = std::sqrt(e2 / x2);
+  const auto& b = transport.balance();
+  out.balance_error =
+      std::abs(transport.solute(ps) - transport.initial_solute() - (b.in - b.out - b.decayed)) /
+      b.in;
+  out.wall_exchange = std::abs(b.walls) / b.in;
+  out.substeps = transport.most_substeps();
+  out.result.error = out.l2_error;
+  out.result.passed = out.l2_error <= target;
+  return out;
+}
+
+int verify_ogata_banks(const VerifyOptions& options) {
+  bool met = true;
+  std::vector<std::vector<double>> profile;
+  for (int variant = 0; variant < 3; ++variant) {
+    std::vector<std::vector<double>> rows;
+    std::vector<LevelResult> levels;
+    OgataBanksLevel finest;
+    for (int k = 0; k < options.levels; ++k) {
+      OgataBanksLevel l =
+          run_ogata_banks_level(options, k, static_cast<OgataBanksVariant>(variant));
+      levels.push_back(l.result);
+      rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                      double(l.substeps), l.result.wall_seconds, l.l2_error, l.max_error, l.c_min,
+                      l.c_max, l.balance_error, l.result.passed ? 1.0 : 0.0});
+      std::ostringstream m;
+      m << "  ogata-banks " << l.variant << " level " << k << ": dp = " << l.result.dp << " m, "
+        << l.result.particles << " particles, " << l.result.steps << " steps, "
+        << l.result.wall_seconds << " s, L2 error " << 100 * l.l2_error << " %, max |c - c_exact| "
+        << l.max_error << ", c in [" << l.c_min << ", " << l.c_max << "], solute balance "
+        << l.balance_error;
+      core::Log::info(m.str());
+      finest = std::move(l);
+    }
+    const auto orders = convergence_orders(levels);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      rows[k].insert(rows[k].end() - 1, k == 0 ? std::nan("") : orders[k - 1]);
+    const std::string stem = variant == 0 ? "ogata-banks" : "ogata-banks-" + finest.variant;
+    write_table(options.output_dir + "/" + stem + ".csv",
+                {"level", "dp [m]", "particles", "steps", "sub-steps per step (most)", "wall [s]",
+                 "error (L2 of c - c_exact, relative)", "max |c - c_exact|", "c min", "c max",
+                 "solute balance error", "observed order", "passed"},
+                rows);
+    for (std::size_t i = 0; i < finest.x.size(); ++i)
+      profile.push_back({double(variant), finest.x[i], finest.c[i], finest.exact[i]});
+    met = met && levels.back().passed;
+  }
+  write_table(
+      options.output_dir + "/ogata-banks-profile.csv",
+      {"variant (0 plain, 1 sorption R = 2, 2 decay 1e-4 1/s)", "x [m]", "c / c0", "c / c0 exact"},
+      profile);
+  return met ? 0 : 1;
+}
+
+}  // namespace geohazard::pipelines

@@ -1,0 +1,503 @@
+// Solute transport through a fixed porous medium (sph/transport.h; docs/design.md, "Solute
+// transport").
+#include "sph/transport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/parameters.h"
+#include "sph/wall_image.h"
+
+namespace geohazard::sph {
+
+namespace {
+constexpr const char* section = "sph.transport";
+/// A sub-step keeps dt s_i at most this (s_i: the particle's sum of its pair coefficients):
+/// an Euler stage with the limited upwind value, which lies between the two particles' values
+/// and weighs the difference by at most 2, is then a mean with positive weights.
+constexpr double substep_share = 0.5;
+/// van Leer's mean of the two slope estimates a and b (0 at an extremum).
+inline double van_leer(double a, double b) { return a * b > 0 ? a * b / (a + b) : 0.0; }
+}  // namespace
+
+void TransportModule::declare_parameters(core::ParameterSchema& s) {
+  s.add_real(section, "porosity", 0.35, 1e-6, 1, "-", "porosity n of the fixed porous medium");
+  s.add_real(section, "fluid_density", 1000, 1, 1e5, "kg/m3",
+             "density rho_f0 of the solute-free pore water (the particles' reference density)");
+  s.add_real(section, "longitudinal_dispersivity", 0, 0, 1e6, "m",
+             "longitudinal dispersivity alpha_L: D_L = alpha_L |v| + D*, v = q / n");
+  s.add_real(section, "transverse_dispersivity", 0, 0, 1e6, "m",
+             "transverse dispersivity alpha_T: D_T = alpha_T |v| + D*");
+  s.add_real(section, "molecular_diffusion", 1e-9, 0, 1, "m2/s",
+             "effective molecular diffusion D* of the solute in the pore water");
+  s.add_real(section, "bulk_density", 1600, 0, 1e5, "kg/m3",
+             "dry bulk density rho_b of the medium (linear sorption)");
+  s.add_real(section, "distribution_coefficient", 0, 0, 1e6, "m3/kg",
+             "linear sorption K_d: the retardation R_d = 1 + rho_b K_d / n");
+  s.add_real(section, "decay_rate", 0, 0, 1e6, "1/s",
+             "first-order decay lambda of the dissolved and the sorbed solute");
+  s.add_real(section, "initial_concentration", 0, 0, 1e12, "-",
+             "concentration c / c_0 of the medium at t = 0");
+  s.add_selection(section, "flow", "uniform", "uniform",
+                  "the pore water's flow: uniform (the Darcy flux darcy_flux everywhere)");
+  s.add_tuples(section, "darcy_flux", "0, 0", 2, "m/s", "Darcy flux q of flow = uniform (2D)");
+  s.add_text(section, "boundaries", "",
+             "';'-separated boxes of wall particles at a concentration, 'x0, y0, x1, y1: fixed C' "
+             "(c = C on the wall surface, inflow brings C) or 'x0, y0, x1, y1: open C' (inflow "
+             "brings C, outflow leaves with the resident c, no dispersion across); walls in no "
+             "box are impermeable");
+}
+
+TransportModule::TransportModule(const core::Parameters& prm, const Environment& env)
+    : env_(env),
+      n_(prm.real("sph.transport.porosity")),
+      alpha_L_(prm.real("sph.transport.longitudinal_dispersivity")),
+      alpha_T_(prm.real("sph.transport.transverse_dispersivity")),
+      D_star_(prm.real("sph.transport.molecular_diffusion")),
+      rho_b_(prm.real("sph.transport.bulk_density")),
+      K_d_(prm.real("sph.transport.distribution_coefficient")),
+      lambda_(prm.real("sph.transport.decay_rate")),
+      rho_f_(prm.real("sph.transport.fluid_density")),
+      c_initial_(prm.real("sph.transport.initial_concentration")) {
+  const std::string& file = prm.source_file();
+  if (env.dim != 2)
+    throw core::InputError(file, "sph.dimension",
+                           "the transport module is two-dimensional (its dispersion weight is "
+                           "calibrated on the 2D lattice)");
+  if (alpha_T_ > alpha_L_)
+    throw core::InputError(file, "sph.transport.transverse_dispersivity",
+                           "alpha_T exceeds alpha_L: dispersion is largest along the flow");
+  if (alpha_L_ > 0 && alpha_T_ == 0 && D_star_ == 0)
+    throw core::InputError(file, "sph.transport.transverse_dispersivity",
+                           "alpha_L > 0 with alpha_T = 0 and D* = 0 leaves no transverse "
+                           "dispersion (the weight covers D_L / D_T up to 100)");
+  if (alpha_T_ > 0 && alpha_L_ > DispersionWeight::largest_ratio * alpha_T_)
+    throw core::InputError(file, "sph.transport.longitudinal_dispersivity",
+                           "alpha_L / alpha_T above 100, more than the dispersion weight covers");
+  retardation_ = 1 + rho_b_ * K_d_ / n_;
+  const auto q = prm.tuples("sph.transport.darcy_flux");
+  if (q.size() != 1)
+    throw core::InputError(file, "sph.transport.darcy_flux", "expected one flux qx, qy");
+  q_uniform_ = {q[0][0], q[0][1]};
+  read_boxes(prm);
+  const double eta2 = 0.01 * env_.h * env_.h;
+  with_kernel(env_, [&](const auto& kernel) {
+    if constexpr (std::decay_t<decltype(kernel)>::dimension == 2) {
+      weight_.calibrate(kernel, env_.dp, eta2);
+      // The lattice's second moments of the Laplacian's and the gradient's weights.
+      const double dp = env_.dp;
+      const int reach = static_cast<int>(std::ceil(kernel.support() / dp)) + 1;
+      double lap = 0, grad = 0;
+      for (int i = -reach; i <= reach; ++i)
+        for (int j = -reach; j <= reach; ++j) {
+          if (i == 0 && j == 0) continue;
+          const double r2 = (i * i + j * j) * dp * dp;
+          const double f = -dp * dp * kernel.gradient_factor(std::sqrt(r2)) * i * i * dp * dp;
+          lap += f * r2 / (r2 + eta2);
+          grad += f;
+        }
+      laplacian_norm_ = lap;
+      gradient_norm_ = grad;
+    }
+  });
+}
+
+void TransportModule::read_boxes(const core::Parameters& prm) {
+  for (const auto& w : read_wall_boxes(prm, "sph.transport.boundaries", env_.dim, {"fixed", "open"},
+                                       "C", "the concentration c / c_0")) {
+    if (w.value < 0)
+      throw core::InputError(prm.source_file(), "sph.transport.boundaries",
+                             "a concentration below 0 in box " + std::to_string(boxes_.size() + 1));
+    Box b{};
+    for (int d = 0; d < 2; ++d) {
+      b.lo[d] = w.lo[d];
+      b.hi[d] = w.hi[d];
+    }
+    b.kind = w.word == "fixed" ? BoxKind::fixed : BoxKind::open;
+    b.c = w.value;
+    boxes_.push_back(b);
+    wall_boxes_.push_back(w);
+  }
+  source_file_ = prm.source_file();
+}
+
+std::vector<Field> TransportModule::fields() const {
+  return {Field::concentration, Field::darcy_flux, Field::wall_image, Field::wall_mirror,
+          Field::acceleration};
+}
+
+void TransportModule::initialize(ParticleSet& ps) {
+  double* c = ps.data(Field::concentration);
+  double* q = ps.data(Field::darcy_flux);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    c[i] = ps.kind()[i] == Kind::fluid ? c_initial_ : 0.0;
+    for (int d = 0; d < 2; ++d) q[2 * i + d] = q_uniform_[d];
+  }
+  initial_solute_ = solute(ps);
+  initialized_ = true;
+}
+
+void TransportModule::check_particles(const ParticleSet& ps) const {
+  check_wall_boxes_hold_walls(wall_boxes_, ps, source_file_, "sph.transport.boundaries",
+                              "would hold no concentration");
+  // A uniform flow must run along every impermeable wall: its mirror keeps q.
+  const double qn = std::hypot(q_uniform_[0], q_uniform_[1]);
+  if (qn == 0) return;
+  const double* M = ps.data(Field::wall_mirror);
+  const double* x = ps.data(Field::position);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind()[i] != Kind::wall || wall_box_of(wall_boxes_, ps, i) >= 0) continue;
+    const double mx = M[6 * i + 0] * q_uniform_[0] + M[6 * i + 3] * q_uniform_[1];
+    const double my = M[6 * i + 3] * q_uniform_[0] + M[6 * i + 1] * q_uniform_[1];
+    if (std::hypot(mx - q_uniform_[0], my - q_uniform_[1]) > 1e-9 * qn) {
+      std::ostringstream m;
+      m << "the uniform Darcy flux (" << q_uniform_[0] << ", " << q_uniform_[1]
+        << ") m/s crosses the impermeable wall at (" << x[2 * i] << ", " << x[2 * i + 1]
+        << "): put the faces it enters and leaves by in sph.transport.boundaries";
+      throw core::InputError(source_file_, "sph.transport.darcy_flux", m.str());
+    }
+  }
+}
+
+template <class K>
+void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& nl,
+                                   const K& kernel) {
+  const std::size_t n = ps.n_active();
+  const double* x = ps.data(Field::position);
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  const double* image = ps.data(Field::wall_image);
+  const double* M = ps.data(Field::wall_mirror);
+  const std::int32_t* kind = ps.kind();
+  const double* q_field = ps.data(Field::darcy_flux);
+  // The walls: their box, their image's neighbours (the narrow kernel's weights, normalised)
+  // and their mirror.
+  const K narrow(0.5 * env_.dp);
+  wall_box_.assign(n, -1);
+  mirror_.assign(3 * n, 0.0);
+  image_first_.assign(n + 1, 0);
+  image_other_.clear();
+  image_weight_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    image_first_[i] = static_cast<std::uint32_t>(image_other_.size());
+    if (kind[i] != Kind::wall) continue;
+    wall_box_[i] = wall_box_of(wall_boxes_, ps, i);
+    mirror_[3 * i] = M[6 * i];
+    mirror_[3 * i + 1] = M[6 * i + 1];
+    mirror_[3 * i + 2] = M[6 * i + 3];
+    double sn = 0, sw = 0;
+    const std::size_t start = image_other_.size();
+    for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double wn, double w) {
+      if (kind[j] != Kind::fluid) return;
+      image_other_.push_back(j);
+      image_weight_.push_back(m[j] / rho[j] * wn);
+      sn += m[j] / rho[j] * wn;
+      sw += m[j] / rho[j] * w;
+    });
+    if (sn <= 0) {  // no medium within one spacing: the full kernel
+      std::size_t k = start;
+      for_image_soil(nl, i, image, x, kernel, narrow, [&](std::uint32_t j, double, double w) {
+        if (kind[j] == Kind::fluid) image_weight_[k++] = m[j] / rho[j] * w;
+      });
+      sn = sw;
+    }
+    for (std::size_t k = start; k < image_weight_.size(); ++k)
+      image_weight_[k] = sn > 0 ? image_weight_[k] / sn : 0.0;
+  }
+  image_first_[n] = static_cast<std::uint32_t>(image_other_.size());
+
+  // Each particle's Darcy flux: the medium's own; a wall's from its image, mirrored across an
+  // impermeable wall.
+  std::vector<double> q(2 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] == Kind::fluid) {
+      q[2 * i] = q_field[2 * i];
+      q[2 * i + 1] = q_field[2 * i + 1];
+      continue;
+    }
+    if (kind[i] != Kind::wall) continue;
+    double qx = 0, qy = 0;
+    for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k) {
+      qx += image_weight_[k] * q_field[2 * image_other_[k]];
+      qy += image_weight_[k] * q_field[2 * image_other_[k] + 1];
+    }
+    if (wall_box_[i] < 0) {
+      const double* R = &mirror_[3 * i];
+      q[2 * i] = R[0] * qx + R[2] * qy;
+      q[2 * i + 1] = R[2] * qx + R[1] * qy;
+    } else {
+      q[2 * i] = qx;
+      q[2 * i + 1] = qy;
+    }
+  }
+
+  // The entries of the moving particles.
+  first_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    first_[i + 1] =
+        first_[i] + (kind[i] == Kind::fluid ? static_cast<std::uint32_t>(nl.size(i)) : 0);
+  const std::size_t entries = first_[n];
+  other_.resize(entries);
+  disperse_.resize(entries);
+  advect_.resize(entries);
+  grad_.resize(2 * entries);
+  rel_.resize(2 * entries);
+  inverse_moment_.assign(3 * n, 0.0);
+  storage_.assign(n, 0.0);
+  const double eta2 = 0.01 * env_.h * env_.h;
+  const double porosity = n_;
+  long clamped = 0;
+  double smax = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : clamped) reduction(max : smax)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    const double Vi = m[i] / rho[i];
+    storage_[i] = Vi * porosity * retardation_;
+    double B[3] = {0, 0, 0}, s = 0;
+    std::uint32_t e = first_[i];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++e) {
+      const std::uint32_t j = *it;
+      other_[e] = j;
+      const double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+      const double r2 = dx * dx + dy * dy, r = std::sqrt(r2);
+      const double F = kernel.gradient_factor(r);
+      const double Vj = m[j] / rho[j];
+      grad_[2 * e] = Vj * F * dx;
+      grad_[2 * e + 1] = Vj * F * dy;
+      rel_[2 * e] = dx;
+      rel_[2 * e + 1] = dy;
+      B[0] -= Vj * F * dx * dx;
+      B[1] -= Vj * F * dy * dy;
+      B[2] -= Vj * F * dx * dy;
+      const double qx = 0.5 * (q[2 * i] + q[2 * j]), qy = 0.5 * (q[2 * i + 1] + q[2 * j + 1]);
+      advect_[e] = Vi * 2 * Vj * (qx * dx + qy * dy) * F / gradient_norm_;
+      // Dispersion at the pair's mean pore velocity.
+      const double v = std::hypot(qx, qy) / porosity;
+      const double DL = alpha_L_ * v + D_star_, DT = alpha_T_ * v + D_star_;
+      double d = 0;
+      if (DL > 0 && r > 0) {
+        double a = DL / DT;
+        if (a > DispersionWeight::largest_ratio) ++clamped;
+        const double vx = v > 0 ? qx / (porosity * v) : 1.0, vy = v > 0 ? qy / (porosity * v) : 0.0;
+        d = Vi * Vj * porosity * 2 * DT * weight_(a, vx, vy, dx / r, dy / r) * (-F) * r2 /
+            (r2 + eta2) / laplacian_norm_;
+      }
+      disperse_[e] = d;
+      s += std::abs(d) + std::abs(advect_[e]);
+    }
+    const double det = B[0] * B[1] - B[2] * B[2];
+    if (std::abs(det) > 1e-12 * (B[0] * B[0] + B[1] * B[1])) {
+      inverse_moment_[3 * i] = B[1] / det;
+      inverse_moment_[3 * i + 1] = B[0] / det;
+      inverse_moment_[3 * i + 2] = -B[2] / det;
+    }
+    smax = std::max(smax, s / storage_[i] + lambda_);
+  }
+  clamped_pairs_ = clamped;
+  limit_ = smax > 0 ? 1.0 / smax : 1e300;
+}
+
+void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
+                            std::vector<double>& rate, Balance* flux) {
+  const std::size_t n = ps.n_active();
+  const std::int32_t* kind = ps.kind();
+  // The values each particle lends its pairs: c_D to the dispersion and the gradient, c_A to
+  // the advection (a box's wall brings its C).
+  cD_.assign(n, 0.0);
+  cA_.assign(n, 0.0);
+  gradient_.assign(2 * n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] == Kind::fluid) {
+      cD_[i] = cA_[i] = c[i];
+    } else if (kind[i] == Kind::wall) {
+      double ci = 0;
+      for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k)
+        ci += image_weight_[k] * c[image_other_[k]];
+      const int b = wall_box_[i];
+      if (b < 0) {
+        cD_[i] = cA_[i] = ci;
+      } else {
+        cD_[i] = boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - ci : ci;
+        cA_[i] = boxes_[b].c;
+      }
+    }
+  }
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    double gx = 0, gy = 0;
+    for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
+      const double dc = cD_[other_[e]] - c[i];
+      gx += dc * grad_[2 * e];
+      gy += dc * grad_[2 * e + 1];
+    }
+    const double* L = &inverse_moment_[3 * i];
+    gradient_[2 * i] = L[0] * gx + L[2] * gy;
+    gradient_[2 * i + 1] = L[2] * gx + L[1] * gy;
+  }
+  // An impermeable wall lends the mirrored gradient at its image; a box's wall none.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::wall || wall_box_[i] >= 0) continue;
+    double gx = 0, gy = 0;
+    for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k) {
+      gx += image_weight_[k] * gradient_[2 * image_other_[k]];
+      gy += image_weight_[k] * gradient_[2 * image_other_[k] + 1];
+    }
+    const double* R = &mirror_[3 * i];
+    gradient_[2 * i] = R[0] * gx + R[2] * gy;
+    gradient_[2 * i + 1] = R[2] * gx + R[1] * gy;
+  }
+  rate.assign(n, 0.0);
+  double in = 0, out = 0, decayed = 0, walls = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : in, out, decayed, walls)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    double sum = 0;
+    for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
+      const std::uint32_t j = other_[e];
+      const bool box_wall = kind[j] == Kind::wall && wall_box_[j] >= 0;
+      const double dx = rel_[2 * e], dy = rel_[2 * e + 1];
+      double up;
+      if (advect_[e] < 0) {
+        // Water comes from j: j's value reconstructed towards i (x_ij from j to i).
+        const double G = gradient_[2 * j] * dx + gradient_[2 * j + 1] * dy;
+        const double delta = c[i] - cA_[j];
+        up = cA_[j] + van_leer(2 * G - delta, delta);
+      } else if (box_wall) {
+        up = c[i];  // outflow through a box leaves with the resident c
+      } else {
+        const double G = -(gradient_[2 * i] * dx + gradient_[2 * i + 1] * dy);
+        const double delta = cA_[j] - c[i];
+        up = c[i] + van_leer(2 * G - delta, delta);
+      }
+      const double exchange = disperse_[e] * (cD_[j] - c[i]) - advect_[e] * up;
+      sum += exchange;
+      if (kind[j] == Kind::wall) {
+        if (box_wall)
+          (exchange > 0 ? in : out) += std::abs(exchange);
+        else
+          walls += exchange;
+      }
+    }
+    const double decay = lambda_ * storage_[i] * c[i];
+    decayed += decay;
+    rate[i] = (sum - decay) / storage_[i];
+  }
+  if (flux) {
+    flux->in = in;
+    flux->out = out;
+    flux->decayed = decayed;
+    flux->walls = walls;
+  }
+}
+
+void TransportModule::configuration_rates(ParticleSet& ps, const NeighbourList& nl) {
+  if (!initialized_) {  // a restart: the balance counts from here
+    initial_solute_ = solute(ps);
+    initialized_ = true;
+  }
+  if (nl.builds() != built_ || ps.n_active() != n_active_) {
+    with_kernel(env_, [&](const auto& kernel) {
+      if constexpr (std::decay_t<decltype(kernel)>::dimension == 2) coefficients(ps, nl, kernel);
+    });
+    built_ = nl.builds();
+    n_active_ = ps.n_active();
+  }
+}
+
+void TransportModule::update_configuration(ParticleSet& ps, double dt) {
+  const std::size_t n = ps.n_active();
+  double* c = ps.data(Field::concentration);
+  const std::int32_t* kind = ps.kind();
+  const int steps = std::max(1, static_cast<int>(std::ceil(dt / (substep_share * limit_) - 1e-9)));
+  const double h = dt / steps;
+  c0_.assign(c, c + n);
+  for (int k = 0; k < steps; ++k) {
+    // Shu & Osher's two stages: c1 = c + h L(c); c <- (c + c1 + h L(c1)) / 2.
+    Balance f0, f1;
+    rates(ps, c0_, rate_, &f0);
+    c1_ = c0_;
+    for (std::size_t i = 0; i < n; ++i)
+      if (kind[i] == Kind::fluid) c1_[i] = c0_[i] + h * rate_[i];
+    rates(ps, c1_, rate_, &f1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (kind[i] == Kind::fluid) c0_[i] = 0.5 * (c0_[i] + c1_[i] + h * rate_[i]);
+    balance_.in += 0.5 * h * (f0.in + f1.in);
+    balance_.out += 0.5 * h * (f0.out + f1.out);
+    balance_.decayed += 0.5 * h * (f0.decayed + f1.decayed);
+    balance_.walls += 0.5 * h * (f0.walls + f1.walls);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (kind[i] == Kind::fluid) c[i] = c0_[i];
+  last_substeps_ = steps;
+  most_substeps_ = std::max(most_substeps_, steps);
+}
+
+void TransportModule::interact(ParticleSet& ps, const NeighbourList& nl) {
+  // The medium stands still: no force, no motion. The coefficients are set here too, so that
+  // the stage's first time step sees the transport's limit.
+  configuration_rates(ps, nl);
+  double* a = ps.data(Field::acceleration);
+  std::fill(a, a + 2 * ps.n_active(), 0.0);
+}
+
+double TransportModule::stable_time_step(const ParticleSet&) const { return limit_; }
+
+double TransportModule::solute(const ParticleSet& ps) const {
+  const double* c = ps.data(Field::concentration);
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  double sum = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i)
+    if (ps.kind()[i] == Kind::fluid) sum += m[i] / rho[i] * n_ * retardation_ * c[i];
+  return sum;
+}
+
+std::size_t TransportModule::bytes() const {
+  return sizeof(double) *
+             (disperse_.size() + advect_.size() + grad_.size() + rel_.size() +
+              inverse_moment_.size() + storage_.size() + image_weight_.size() + mirror_.size() +
+              c0_.size() + c1_.size() + rate_.size() + gradient_.size() + cD_.size() + cA_.size()) +
+         sizeof(std::uint32_t) *
+             (first_.size() + other_.size() + image_first_.size() + image_other_.size()) +
+         sizeof(std::int32_t) * wall_box_.size();
+}
+
+nlohmann::json TransportModule::report() const {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const auto& b : boxes_)
+    boxes.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}},
+                     {"kind", b.kind == BoxKind::fixed ? "fixed" : "open"},
+                     {"concentration", b.c}});
+  nlohmann::json r = {
+      {"model",
+       "advection-dispersion with linear sorption and first-order decay in a fixed "
+       "porous medium"},
+      {"porosity n", n_},
+      {"longitudinal dispersivity alpha_L [m]", alpha_L_},
+      {"transverse dispersivity alpha_T [m]", alpha_T_},
+      {"molecular diffusion D* [m2/s]", D_star_},
+      {"retardation R_d", retardation_},
+      {"decay rate lambda [1/s]", lambda_},
+      {"flow", "uniform"},
+      {"darcy flux q [m/s]", {q_uniform_[0], q_uniform_[1]}},
+      {"boundaries", boxes},
+      {"dispersion weight",
+       "positive affine-mapped weight with a lattice-fitted quadratic "
+       "factor (sph/dispersion_weight.h)"},
+      {"dispersion weight: smallest eigenvalue of Q", weight_.smallest_eigenvalue()},
+      {"pairs with D_L / D_T above 100 (clamped)", clamped_pairs_},
+      {"sub-steps per step (last, most)", {last_substeps_, most_substeps_}},
+      {"solute balance",
+       {{"in", balance_.in},
+        {"out", balance_.out},
+        {"decayed", balance_.decayed},
+        {"exchanged with impermeable walls", balance_.walls}}}};
+  return r;
+}
+
+}  // namespace geohazard::sph

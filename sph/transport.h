@@ -1,0 +1,130 @@
+#pragma once
+/// Solute transport through a fixed (non-deformable) saturated porous medium: its particles
+/// stand still on the lattice and carry the concentration c (relative to the scene's reference
+/// c_0) and the Darcy flux q of the pore water (docs/design.md, "Solute transport").
+///
+/// Advection-dispersion with linear sorption and first-order decay (of the dissolved and the
+/// sorbed solute alike), in the mass balance of the solute per unit volume of the medium:
+///   n R_d dc/dt = div(n D_h grad c) - div(q c) - lambda n R_d c,   R_d = 1 + rho_b K_d / n,
+///   D_h = (alpha_T |v| + D*) I + (alpha_L - alpha_T) v v^T / |v|,  v = q / n,
+/// with div q = 0 (steady flow). Pairs:
+/// - dispersion: Brookshaw's sum with the pair weight of sph/dispersion_weight.h at the pair's
+///   mean flux (symmetric: the pair exchanges what one gains and the other loses);
+/// - advection: the flux 2 V_j (q_ij . x_ij) F_ij / lambda_1 c*_ij, q_ij the pair's mean flux,
+///   lambda_1 the lattice moment of F x_1^2, and c*_ij the upwind particle's value reconstructed
+///   to the pair's midpoint with its corrected gradient and van Leer's limiter (second order
+///   where c is smooth, no new extremum where it is not); antisymmetric, so the solute is
+///   conserved to round-off;
+/// - decay: exact over a sub-step.
+/// Time: explicit sub-steps (Shu & Osher's two-stage Runge-Kutta, which keeps the positivity
+/// of each Euler stage) below the limit at which each stage is a weighted mean with positive
+/// weights; the stage's step is the scene's CFL times that limit.
+/// Walls: without a box a wall is impermeable, a plane of symmetry of c and q (it lends the
+/// values at its mirror image); sph.transport.boundaries names boxes of wall particles that
+/// hold a concentration: `fixed C` (c = C on the wall surface; inflowing water brings C) or
+/// `open C` (inflowing water brings C, outflowing water leaves with the resident c, and no
+/// dispersive flux crosses it).
+/// Two-dimensional; the Darcy flux is uniform (flow = uniform) in this version.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sph/dispersion_weight.h"
+#include "sph/module.h"
+#include "sph/wall_boxes.h"
+
+namespace geohazard::sph {
+
+class TransportModule : public Module {
+ public:
+  static void declare_parameters(core::ParameterSchema& schema);
+  TransportModule(const core::Parameters& prm, const Environment& env);
+
+  const char* name() const override { return "transport"; }
+  std::vector<Field> fields() const override;
+  void initialize(ParticleSet& particles) override;
+  void configuration_rates(ParticleSet& particles, const NeighbourList& neighbours) override;
+  void update_configuration(ParticleSet& particles, double dt) override;
+  void prepare(ParticleSet&, const NeighbourList&) override {}
+  void interact(ParticleSet& particles, const NeighbourList& neighbours) override;
+  double stable_time_step(const ParticleSet& particles) const override;
+  nlohmann::json report() const override;
+  double speed_limit() const override { return 1e300; }
+  std::size_t bytes() const override;
+  void check_particles(const ParticleSet& particles) const override;
+  bool moves() const override { return false; }
+
+  double porosity() const { return n_; }
+  /// R_d = 1 + rho_b K_d / n [-].
+  double retardation() const { return retardation_; }
+  /// Solute in the medium, sum_i V_i n R_d c_i [m3 (2D: m2) x c].
+  double solute(const ParticleSet& particles) const;
+  /// solute() at t = 0 (after a restart: at the restart, from which balance() counts).
+  double initial_solute() const { return initial_solute_; }
+  /// The solute that came in through the boxes, left through them and decayed since t = 0
+  /// (same unit as solute()), and the net exchange with impermeable walls (0 but for
+  /// round-off and walls whose particles are not the mirrors of the medium's).
+  struct Balance {
+    double in = 0, out = 0, decayed = 0, walls = 0;
+  };
+  const Balance& balance() const { return balance_; }
+  /// Sub-steps per step of the last step, and the most of any step.
+  int last_substeps() const { return last_substeps_; }
+  int most_substeps() const { return most_substeps_; }
+
+ private:
+  enum class BoxKind { fixed, open };
+  struct Box {
+    double lo[2], hi[2];
+    BoxKind kind;
+    double c;
+  };
+  void read_boxes(const core::Parameters& prm);
+  template <class K>
+  void coefficients(const ParticleSet& ps, const NeighbourList& nl, const K& kernel);
+  /// The transport rate of every moving particle at concentrations c (and the walls' values),
+  /// and the boundary fluxes of that rate when flux is given.
+  void rates(const ParticleSet& ps, const std::vector<double>& c, std::vector<double>& rate,
+             Balance* flux);
+
+  Environment env_;
+  double n_, alpha_L_, alpha_T_, D_star_, rho_b_, K_d_, lambda_, rho_f_, c_initial_;
+  double retardation_;
+  std::array<double, 2> q_uniform_{};
+  std::vector<Box> boxes_;
+  DispersionWeight weight_;
+  double laplacian_norm_ = 1, gradient_norm_ = 1;
+
+  std::vector<WallBox> wall_boxes_;
+  std::string source_file_;
+
+  // Set when the lists change (the particles stand still: once, unless another body's motion
+  // re-sorts them).
+  std::size_t built_ = 0, n_active_ = 0;
+  std::vector<std::uint32_t> first_;    ///< entries of particle i: [first_[i], first_[i + 1])
+  std::vector<std::uint32_t> other_;    ///< the neighbour j of each entry
+  std::vector<double> disperse_;        ///< V_i x the dispersive conductance of each entry [m3/s]
+  std::vector<double> advect_;          ///< V_i x 2 V_j (q_ij . x_ij) F_ij / lambda_1 [m3/s]
+  std::vector<double> grad_;            ///< V_j F_ij x_ij of each entry [1/m], 2 values
+  std::vector<double> rel_;             ///< x_ij of each entry [m], 2 values
+  std::vector<double> inverse_moment_;  ///< B_i^-1 of the corrected gradient, 3 values
+  std::vector<double> storage_;         ///< V_i n R_d [m3]
+  std::vector<std::int32_t> wall_box_;  ///< box of each wall particle, -1: impermeable
+  std::vector<std::uint32_t> image_first_, image_other_;  ///< a wall's image neighbours
+  std::vector<double> image_weight_;
+  std::vector<double> mirror_;  ///< each wall particle's mirror, 3 values (xx, yy, xy)
+  double limit_ = 1e300;        ///< the step at which a stage stops being a positive mean [s]
+  long clamped_pairs_ = 0;      ///< pairs whose D_L / D_T exceeded the weight's table
+  bool stale_ = true;
+
+  // Work arrays of a step.
+  std::vector<double> c0_, c1_, rate_, gradient_, cD_, cA_;
+  Balance balance_;
+  double initial_solute_ = 0;  ///< at t = 0, or at the restart a run continues from
+  bool initialized_ = false;
+  int last_substeps_ = 0, most_substeps_ = 0;
+};
+
+}  // namespace geohazard::sph
