@@ -37,6 +37,7 @@ add_library(geohazard_pipelines
   verify/rainfall_column.cc
   verify/charny_sph.cc
   verify/ogata_banks.cc
+  verify/henry.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc
   verify/k0_column.cc
@@ -64,3 +65,7 @@ add_executable(geohazard main.cc)
 geohazard_target_options(geohazard)
 target_compile_definitions(geohazard PRIVATE GEOHAZARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(geohazard PRIVATE geohazard_pipelines CLI11::CLI11)
+# The Henry reference's dense Eigen decompositions stay inside the executable (see the note on
+# transport_flow.cc in sph/CMakeLists.txt: libgmsh defines the same instantiations).
+set_source_files_properties(verify/henry.cc PROPERTIES COMPILE_OPTIONS
+  "-fvisibility=hidden;-fvisibility-inlines-hidden")

@@ -22,6 +22,9 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
                                         settlement, and the isochrones, against the series)
   ogata-banks-profile.csv            -> ogata-banks-profile.png (c(x) at the finest level of
                                         each variant against the closed form)
+  henry-isochlors.csv, henry-open-sea-isochlors.csv
+                                     -> the same .png (the 0.25, 0.5, 0.75 isochlors of the finest
+                                        level against the Fourier-Galerkin solution)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -60,7 +63,7 @@ KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.
                 "bui-collapse-failure-line.csv",
                 "fem-charny.csv", "fem-kozeny.csv", "k0-column-profile.csv",
                 "column-collapse.csv", "column-collapse-rough-separation.csv",
-                "ogata-banks-profile.csv"}
+                "ogata-banks-profile.csv", "henry-isochlors.csv", "henry-open-sea-isochlors.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
@@ -659,6 +662,26 @@ def plot_ogata_banks_profile(directory):
     save(fig, directory, "ogata-banks-profile.png")
 
 
+def plot_henry_isochlors(directory, stem, title):
+    t = read(directory, stem + ".csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/henry.cc): y, then x and reference x of c = 0.25, 0.5, 0.75.
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for k, level in enumerate((0.25, 0.5, 0.75)):
+        y, xs, xr = t.col(0), t.col(1 + 2 * k), t.col(2 + 2 * k)
+        line, = ax.plot(xr, y, "-", lw=1, label="c = %g, Fourier-Galerkin" % level)
+        ax.plot(xs, y, "o", ms=3, mfc="none", color=line.get_color(), label="c = %g, SPH" % level)
+    ax.set_xlim(0.8, 2.0)
+    ax.set_ylim(0, 1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m] (sea at 2 m)")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(fontsize=6, loc="upper left")
+    save(fig, directory, stem + ".png")
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         sys.stderr.write(__doc__)
@@ -681,6 +704,10 @@ def main(argv):
     plot_column_collapse(directory, "column-collapse-rough-separation", ", rough base, separation")
     plot_terzaghi(directory)
     plot_ogata_banks_profile(directory)
+    plot_henry_isochlors(directory, "henry-isochlors",
+                         "Henry problem (b = 0.1), finest level")
+    plot_henry_isochlors(directory, "henry-open-sea-isochlors",
+                         "Henry problem, sea face open (outflow at the resident c)")
     for path in sorted(glob.glob(os.path.join(directory, "*.csv"))):
         if os.path.basename(path) not in KNOWN_TABLES:
             plot_generic(directory, path)

@@ -20,6 +20,7 @@ add_library(geohazard_sph
   runout.cc
   stability.cc
   transport.cc
+  transport_flow.cc
   wall_boxes.cc
   wall_guard.cc
   water.cc
@@ -30,3 +31,10 @@ target_link_libraries(geohazard_sph PUBLIC geohazard_core geohazard_materials Op
 # may be evaluated speculatively (no trapping math): both change no result, since the code
 # neither reads errno nor enables floating-point traps.
 target_compile_options(geohazard_sph PRIVATE -fno-math-errno -fno-trapping-math)
+# Eigen's sparse LU, instantiated with AVX-512, trips GCC 12's maybe-uninitialized analysis in
+# its own packet code (avx512fintrin.h), not in this project's. Its dynamic-size instantiations
+# are hidden: libgmsh carries its own, built with other flags, and an executable exports the
+# weak symbols a shared library also defines, so gmsh would call ours (a heap corruption in
+# gmsh's PartialPivLU<MatrixXd> when meshing).
+set_source_files_properties(transport_flow.cc PROPERTIES COMPILE_OPTIONS
+  "-Wno-maybe-uninitialized;-fvisibility=hidden;-fvisibility-inlines-hidden")

@@ -40,9 +40,30 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
              "first-order decay lambda of the dissolved and the sorbed solute");
   s.add_real(section, "initial_concentration", 0, 0, 1e12, "-",
              "concentration c / c_0 of the medium at t = 0");
-  s.add_selection(section, "flow", "uniform", "uniform",
-                  "the pore water's flow: uniform (the Darcy flux darcy_flux everywhere)");
+  s.add_selection(section, "flow", "uniform", "uniform|darcy",
+                  "the pore water's flow: uniform (the Darcy flux darcy_flux everywhere), or "
+                  "darcy (the freshwater head h of S_s dh/dt + div q = 0, q = -K_0 (mu_0 / "
+                  "mu(c)) (grad h + (rho(c) - rho_0) / rho_0 e_z), between the walls of heads; "
+                  "steady at each step when specific_storage is 0)");
   s.add_tuples(section, "darcy_flux", "0, 0", 2, "m/s", "Darcy flux q of flow = uniform (2D)");
+  s.add_real(section, "hydraulic_conductivity", 1e-4, 1e-15, 1, "m/s",
+             "hydraulic conductivity K_0 of the medium for the solute-free water (flow = darcy)");
+  s.add_real(
+      section, "specific_storage", 0, 0, 1, "1/m",
+      "specific storage S_s of the medium (flow = darcy); 0: the flow is steady at each step");
+  s.add_real(section, "solute_density", 0, 0, 1e5, "kg/m3",
+             "density rho_s of the water at c = c_0 (rho linear in c); 0 takes fluid_density");
+  s.add_real(section, "fluid_viscosity", 1e-3, 1e-9, 1e3, "Pa s",
+             "dynamic viscosity mu_0 of the solute-free water");
+  s.add_real(section, "solute_viscosity", 0, 0, 1e3, "Pa s",
+             "dynamic viscosity mu_s of the water at c = c_0 (mu linear in c); 0 takes "
+             "fluid_viscosity");
+  s.add_text(section, "heads", "",
+             "flow = darcy: ';'-separated boxes of wall particles, 'x0, y0, x1, y1: head H' "
+             "(freshwater head H [m] on the wall surface), 'x0, y0, x1, y1: sea Z' (sea water of "
+             "c = c_0 standing to the level Z [m]: hydrostatic below it) or 'x0, y0, x1, y1: "
+             "inflow Q' (Q [m/s] into the medium across the wall surface, with the concentration "
+             "of the boundaries box its walls lie in, 0 in none); other walls are impermeable");
   s.add_text(section, "boundaries", "",
              "';'-separated boxes of wall particles at a concentration, 'x0, y0, x1, y1: fixed C' "
              "(c = C on the wall surface, inflow brings C) or 'x0, y0, x1, y1: open C' (inflow "
@@ -82,6 +103,7 @@ TransportModule::TransportModule(const core::Parameters& prm, const Environment&
     throw core::InputError(file, "sph.transport.darcy_flux", "expected one flux qx, qy");
   q_uniform_ = {q[0][0], q[0][1]};
   read_boxes(prm);
+  read_flow(prm);
   const double eta2 = 0.01 * env_.h * env_.h;
   with_kernel(env_, [&](const auto& kernel) {
     if constexpr (std::decay_t<decltype(kernel)>::dimension == 2) {
@@ -142,6 +164,9 @@ void TransportModule::initialize(ParticleSet& ps) {
 void TransportModule::check_particles(const ParticleSet& ps) const {
   check_wall_boxes_hold_walls(wall_boxes_, ps, source_file_, "sph.transport.boundaries",
                               "would hold no concentration");
+  check_wall_boxes_hold_walls(head_boxes_, ps, source_file_, "sph.transport.heads",
+                              "would hold no head");
+  if (flow_ == Flow::darcy) return;
   // A uniform flow must run along every impermeable wall: its mirror keeps q.
   const double qn = std::hypot(q_uniform_[0], q_uniform_[1]);
   if (qn == 0) return;
@@ -171,7 +196,6 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
   const double* image = ps.data(Field::wall_image);
   const double* M = ps.data(Field::wall_mirror);
   const std::int32_t* kind = ps.kind();
-  const double* q_field = ps.data(Field::darcy_flux);
   // The walls: their box, their image's neighbours (the narrow kernel's weights, normalised)
   // and their mirror.
   const K narrow(0.5 * env_.dp);
@@ -208,6 +232,62 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
   }
   image_first_[n] = static_cast<std::uint32_t>(image_other_.size());
 
+  // The entries of the moving particles: their geometry and the pair weights that do not
+  // change while the particles stand still.
+  first_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    first_[i + 1] =
+        first_[i] + (kind[i] == Kind::fluid ? static_cast<std::uint32_t>(nl.size(i)) : 0);
+  const std::size_t entries = first_[n];
+  other_.resize(entries);
+  conduct_.resize(entries);
+  carry_.resize(entries);
+  disperse_.resize(entries);
+  advect_.resize(entries);
+  grad_.resize(2 * entries);
+  rel_.resize(2 * entries);
+  inverse_moment_.assign(3 * n, 0.0);
+  storage_.assign(n, 0.0);
+  volume_.assign(n, 0.0);
+  const double eta2 = 0.01 * env_.h * env_.h;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    volume_[i] = m[i] / rho[i];
+    if (kind[i] != Kind::fluid) continue;
+    const double Vi = m[i] / rho[i];
+    storage_[i] = Vi * n_ * retardation_;
+    double B[3] = {0, 0, 0};
+    std::uint32_t e = first_[i];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++e) {
+      const std::uint32_t j = *it;
+      other_[e] = j;
+      const double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+      const double r2 = dx * dx + dy * dy;
+      const double F = kernel.gradient_factor(std::sqrt(r2));
+      const double Vj = m[j] / rho[j];
+      grad_[2 * e] = Vj * F * dx;
+      grad_[2 * e + 1] = Vj * F * dy;
+      rel_[2 * e] = dx;
+      rel_[2 * e + 1] = dy;
+      B[0] -= Vj * F * dx * dx;
+      B[1] -= Vj * F * dy * dy;
+      B[2] -= Vj * F * dx * dy;
+      conduct_[e] = Vi * Vj * 2 * (-F) * r2 / (r2 + eta2) / laplacian_norm_;
+      carry_[e] = Vi * 2 * Vj * F / gradient_norm_;
+    }
+    const double det = B[0] * B[1] - B[2] * B[2];
+    if (std::abs(det) > 1e-12 * (B[0] * B[0] + B[1] * B[1])) {
+      inverse_moment_[3 * i] = B[1] / det;
+      inverse_moment_[3 * i + 1] = B[0] / det;
+      inverse_moment_[3 * i + 2] = -B[2] / det;
+    }
+  }
+}
+
+void TransportModule::weights(const ParticleSet& ps) {
+  const std::size_t n = ps.n_active();
+  const std::int32_t* kind = ps.kind();
+  const double* q_field = ps.data(Field::darcy_flux);
   // Each particle's Darcy flux: the medium's own; a wall's from its image, mirrored across an
   // impermeable wall.
   std::vector<double> q(2 * n, 0.0);
@@ -232,66 +312,33 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
       q[2 * i + 1] = qy;
     }
   }
-
-  // The entries of the moving particles.
-  first_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    first_[i + 1] =
-        first_[i] + (kind[i] == Kind::fluid ? static_cast<std::uint32_t>(nl.size(i)) : 0);
-  const std::size_t entries = first_[n];
-  other_.resize(entries);
-  disperse_.resize(entries);
-  advect_.resize(entries);
-  grad_.resize(2 * entries);
-  rel_.resize(2 * entries);
-  inverse_moment_.assign(3 * n, 0.0);
-  storage_.assign(n, 0.0);
-  const double eta2 = 0.01 * env_.h * env_.h;
   const double porosity = n_;
+  const bool darcy = flow_ == Flow::darcy;
   long clamped = 0;
   double smax = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : clamped) reduction(max : smax)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
-    const double Vi = m[i] / rho[i];
-    storage_[i] = Vi * porosity * retardation_;
-    double B[3] = {0, 0, 0}, s = 0;
-    std::uint32_t e = first_[i];
-    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it, ++e) {
-      const std::uint32_t j = *it;
-      other_[e] = j;
-      const double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-      const double r2 = dx * dx + dy * dy, r = std::sqrt(r2);
-      const double F = kernel.gradient_factor(r);
-      const double Vj = m[j] / rho[j];
-      grad_[2 * e] = Vj * F * dx;
-      grad_[2 * e + 1] = Vj * F * dy;
-      rel_[2 * e] = dx;
-      rel_[2 * e + 1] = dy;
-      B[0] -= Vj * F * dx * dx;
-      B[1] -= Vj * F * dy * dy;
-      B[2] -= Vj * F * dx * dy;
+    double s = 0;
+    for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
+      const std::uint32_t j = other_[e];
+      const double dx = rel_[2 * e], dy = rel_[2 * e + 1];
       const double qx = 0.5 * (q[2 * i] + q[2 * j]), qy = 0.5 * (q[2 * i + 1] + q[2 * j + 1]);
-      advect_[e] = Vi * 2 * Vj * (qx * dx + qy * dy) * F / gradient_norm_;
+      // The volume of water that leaves i for j per second: the flow's own pair flux, or the
+      // uniform flux through the pair.
+      if (!darcy) advect_[e] = carry_[e] * (qx * dx + qy * dy);
       // Dispersion at the pair's mean pore velocity.
       const double v = std::hypot(qx, qy) / porosity;
       const double DL = alpha_L_ * v + D_star_, DT = alpha_T_ * v + D_star_;
       double d = 0;
-      if (DL > 0 && r > 0) {
-        double a = DL / DT;
+      if (DL > 0) {
+        const double a = DL / DT, r = std::hypot(dx, dy);
         if (a > DispersionWeight::largest_ratio) ++clamped;
         const double vx = v > 0 ? qx / (porosity * v) : 1.0, vy = v > 0 ? qy / (porosity * v) : 0.0;
-        d = Vi * Vj * porosity * 2 * DT * weight_(a, vx, vy, dx / r, dy / r) * (-F) * r2 /
-            (r2 + eta2) / laplacian_norm_;
+        d = porosity * DT * weight_(a, vx, vy, dx / r, dy / r) * conduct_[e];
       }
       disperse_[e] = d;
       s += std::abs(d) + std::abs(advect_[e]);
-    }
-    const double det = B[0] * B[1] - B[2] * B[2];
-    if (std::abs(det) > 1e-12 * (B[0] * B[0] + B[1] * B[1])) {
-      inverse_moment_[3 * i] = B[1] / det;
-      inverse_moment_[3 * i + 1] = B[0] / det;
-      inverse_moment_[3 * i + 2] = -B[2] / det;
     }
     smax = std::max(smax, s / storage_[i] + lambda_);
   }
@@ -383,6 +430,10 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
           walls += exchange;
       }
     }
+    if (!source_c_.empty() && source_c_[i] > 0) {
+      sum += source_c_[i];
+      in += source_c_[i];
+    }
     const double decay = lambda_ * storage_[i] * c[i];
     decayed += decay;
     rate[i] = (sum - decay) / storage_[i];
@@ -406,6 +457,8 @@ void TransportModule::configuration_rates(ParticleSet& ps, const NeighbourList& 
     });
     built_ = nl.builds();
     n_active_ = ps.n_active();
+    if (flow_ == Flow::darcy) solve_flow(ps, 0);
+    weights(ps);
   }
 }
 
@@ -413,6 +466,12 @@ void TransportModule::update_configuration(ParticleSet& ps, double dt) {
   const std::size_t n = ps.n_active();
   double* c = ps.data(Field::concentration);
   const std::int32_t* kind = ps.kind();
+  // The flow of the step's start (its density and viscosity follow c; with storage, the head
+  // is implicit over the step), and with it the transport's pair weights.
+  if (flow_ == Flow::darcy && flow_varies_) {
+    solve_flow(ps, dt);
+    weights(ps);
+  }
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / (substep_share * limit_) - 1e-9)));
   const double h = dt / steps;
   c0_.assign(c, c + n);
@@ -464,7 +523,9 @@ std::size_t TransportModule::bytes() const {
               c0_.size() + c1_.size() + rate_.size() + gradient_.size() + cD_.size() + cA_.size()) +
          sizeof(std::uint32_t) *
              (first_.size() + other_.size() + image_first_.size() + image_other_.size()) +
-         sizeof(std::int32_t) * wall_box_.size();
+         sizeof(double) * (conduct_.size() + carry_.size() + volume_.size() + head_.size() +
+                           source_.size() + source_c_.size()) +
+         sizeof(std::int32_t) * (wall_box_.size() + head_box_.size());
 }
 
 nlohmann::json TransportModule::report() const {
@@ -483,8 +544,7 @@ nlohmann::json TransportModule::report() const {
       {"molecular diffusion D* [m2/s]", D_star_},
       {"retardation R_d", retardation_},
       {"decay rate lambda [1/s]", lambda_},
-      {"flow", "uniform"},
-      {"darcy flux q [m/s]", {q_uniform_[0], q_uniform_[1]}},
+      {"flow", flow_ == Flow::darcy ? "darcy" : "uniform"},
       {"boundaries", boxes},
       {"dispersion weight",
        "positive affine-mapped weight with a lattice-fitted quadratic "
@@ -497,6 +557,19 @@ nlohmann::json TransportModule::report() const {
         {"out", balance_.out},
         {"decayed", balance_.decayed},
         {"exchanged with impermeable walls", balance_.walls}}}};
+  if (flow_ == Flow::uniform) {
+    r["darcy flux q [m/s]"] = {q_uniform_[0], q_uniform_[1]};
+  } else {
+    nlohmann::json heads = nlohmann::json::array();
+    for (const auto& b : head_boxes_)
+      heads.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}}, {b.word, b.value}});
+    r["hydraulic conductivity K_0 [m/s]"] = K0_;
+    r["specific storage S_s [1/m]"] = Ss_;
+    r["density rho_0, rho_s [kg/m3]"] = {rho_f_, rho_s_};
+    r["viscosity mu_0, mu_s [Pa s]"] = {mu0_, mu_s_};
+    r["heads"] = heads;
+    r["flow solves, factorizations"] = {flow_solves_, factorizations_};
+  }
   return r;
 }
 

@@ -24,10 +24,15 @@
 /// hold a concentration: `fixed C` (c = C on the wall surface; inflowing water brings C) or
 /// `open C` (inflowing water brings C, outflowing water leaves with the resident c, and no
 /// dispersive flux crosses it).
-/// Two-dimensional; the Darcy flux is uniform (flow = uniform) in this version.
+/// The flow: a uniform Darcy flux (flow = uniform), or Darcy's law with a density and a
+/// viscosity that follow c, solved for the freshwater head between walls held at heads, sea
+/// levels and inflows (flow = darcy, sph/transport_flow.cc). Two-dimensional.
 
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,10 +42,14 @@
 
 namespace geohazard::sph {
 
+/// The sparse LU of the flow's head equations (sph/transport_flow.cc).
+using FlowSolver = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+
 class TransportModule : public Module {
  public:
   static void declare_parameters(core::ParameterSchema& schema);
   TransportModule(const core::Parameters& prm, const Environment& env);
+  ~TransportModule() override;
 
   const char* name() const override { return "transport"; }
   std::vector<Field> fields() const override;
@@ -82,6 +91,13 @@ class TransportModule : public Module {
     double c;
   };
   void read_boxes(const core::Parameters& prm);
+  void read_flow(const core::Parameters& prm);
+  /// The heads over a step of dt [s] (0: steady), the pair fluxes (advect_) and the particles'
+  /// Darcy flux (Field::darcy_flux).
+  void solve_flow(ParticleSet& ps, double dt);
+  /// The pair weights of the advection (flow = uniform) and of the dispersion from the
+  /// particles' Darcy flux, and the positivity limit.
+  void weights(const ParticleSet& ps);
   template <class K>
   void coefficients(const ParticleSet& ps, const NeighbourList& nl, const K& kernel);
   /// The transport rate of every moving particle at concentrations c (and the walls' values),
@@ -93,6 +109,20 @@ class TransportModule : public Module {
   double n_, alpha_L_, alpha_T_, D_star_, rho_b_, K_d_, lambda_, rho_f_, c_initial_;
   double retardation_;
   std::array<double, 2> q_uniform_{};
+  enum class Flow { uniform, darcy };
+  Flow flow_ = Flow::uniform;
+  double K0_ = 0, Ss_ = 0, rho_s_ = 0, mu0_ = 0, mu_s_ = 0;
+  std::vector<WallBox> head_boxes_;     ///< sph.transport.heads: head H, sea Z, inflow Q
+  std::vector<std::int32_t> head_box_;  ///< each wall's box among the heads, -1: none
+  std::vector<double> head_;            ///< freshwater head of the last solve [m]
+  std::vector<double> source_;          ///< water an inflow box brings to each particle [m3/s]
+  std::vector<double> source_c_;        ///< with its solute [m3/s x c]
+  long flow_solves_ = 0, factorizations_ = 0;
+  bool flow_varies_ = false;  ///< the density or the viscosity follows c: a solve every step
+  /// The factors of the head equations (Eigen::SparseLU, kept while the matrix is the same).
+  std::unique_ptr<FlowSolver> solver_;
+  int factored_n_ = -1;
+  double factored_dt_ = -1;
   std::vector<Box> boxes_;
   DispersionWeight weight_;
   double laplacian_norm_ = 1, gradient_norm_ = 1;
@@ -105,8 +135,11 @@ class TransportModule : public Module {
   std::size_t built_ = 0, n_active_ = 0;
   std::vector<std::uint32_t> first_;    ///< entries of particle i: [first_[i], first_[i + 1])
   std::vector<std::uint32_t> other_;    ///< the neighbour j of each entry
+  std::vector<double> conduct_;         ///< V_i V_j 2 |F_ij| r^2 / (r^2 + eta^2) / lambda [m2]
+  std::vector<double> carry_;           ///< V_i 2 V_j F_ij / lambda_1 [m2]
+  std::vector<double> volume_;          ///< V_i [m3]
   std::vector<double> disperse_;        ///< V_i x the dispersive conductance of each entry [m3/s]
-  std::vector<double> advect_;          ///< V_i x 2 V_j (q_ij . x_ij) F_ij / lambda_1 [m3/s]
+  std::vector<double> advect_;          ///< the water leaving i for j [m3/s]
   std::vector<double> grad_;            ///< V_j F_ij x_ij of each entry [1/m], 2 values
   std::vector<double> rel_;             ///< x_ij of each entry [m], 2 values
   std::vector<double> inverse_moment_;  ///< B_i^-1 of the corrected gradient, 3 values

@@ -17,7 +17,7 @@ constexpr double target = 0.01;
 constexpr double end_time = 1e4;     ///< t of the comparison [s]
 constexpr double sorption_R = 2;     ///< the sorption variant's R_d
 constexpr double decay_rate = 1e-4;  ///< the decay variant's lambda [1/s]
-const char* const variant_names[] = {"plain", "sorption", "decay"};
+const char* const variant_names[] = {"plain", "sorption", "decay", "darcy"};
 }  // namespace
 
 double erfcx(double z) {
@@ -38,10 +38,11 @@ double ogata_banks(double x, double t, double v, double D, double R, double lamb
 }
 
 OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
-                                      OgataBanksVariant variant) {
+                                      OgataBanksVariant variant, double dispersion) {
   const double dp = 0.01 / std::pow(2.0, level);
   const std::string name = variant_names[static_cast<int>(variant)];
   std::vector<std::string> overrides = {setting("sph.dp", dp)};
+  if (dispersion > 0) overrides.push_back(setting("sph.transport.molecular_diffusion", dispersion));
   const std::string scene_file = options.scenes_dir + "/ogata-banks.prm";
   if (variant == OgataBanksVariant::sorption) {
     // K_d = (R_d - 1) n / rho_b with the scene's porosity and bulk density.
@@ -53,13 +54,34 @@ OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
   }
   if (variant == OgataBanksVariant::decay)
     overrides.push_back(setting("sph.transport.decay_rate", decay_rate));
-  const CaseRun run = run_case(options, scene_file, overrides,
-                               "ogata-banks-" + name + "-level" + std::to_string(level));
+  if (variant == OgataBanksVariant::darcy) {
+    // The scene's flux from the heads of its two faces: H = 1 m at the outflow face and
+    // 1 m + q L / K at the inflow face.
+    const Scene scene(scene_file, overrides);
+    const auto& p = scene.parameters();
+    const double q = p.tuples("sph.transport.darcy_flux")[0][0];
+    const double L = p.tuples("geometry.tank")[0][2];
+    const double K = p.real("sph.transport.hydraulic_conductivity");
+    std::ostringstream heads;
+    heads.precision(17);
+    heads << "sph.transport.heads=-1, -1, 0.00001, 1: head " << 1 + q * L / K << "; " << L - 0.00001
+          << ", -1, " << L + 1 << ", 1: head 1";
+    overrides.push_back("sph.transport.flow=darcy");
+    overrides.push_back("sph.transport.darcy_flux=0, 0");
+    overrides.push_back(heads.str());
+  }
+  const CaseRun run =
+      run_case(options, scene_file, overrides,
+               "ogata-banks-" + name + "-level" + std::to_string(level) +
+                   (dispersion > 0 ? "-D" + std::to_string(dispersion) : std::string()));
   const sph::SphStage& stage = *run.scene->sph_stage();
   const auto& prm = run.scene->parameters();
   const auto& transport = dynamic_cast<const sph::TransportModule&>(stage.module(0));
   const double n = transport.porosity();
-  const double v = prm.tuples("sph.transport.darcy_flux")[0][0] / n;
+  // The darcy variant's flux is the plain scene's.
+  const Scene plain(scene_file, {setting("sph.dp", dp)});
+  const double q_scene = plain.parameters().tuples("sph.transport.darcy_flux")[0][0];
+  const double v = q_scene / n;
   const double D = prm.real("sph.transport.molecular_diffusion");
   const double R = transport.retardation(), lambda = prm.real("sph.transport.decay_rate");
   const double t = run.result.time;
@@ -77,8 +99,11 @@ OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
     double x, c, exact;
   };
   std::vector<Point> row;
+  const double* q = ps.data(sph::Field::darcy_flux);
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
+    out.flux_error =
+        std::max(out.flux_error, std::hypot(q[2 * i] - q_scene, q[2 * i + 1]) / q_scene);
     const double exact = ogata_banks(x[2 * i], t, v, D, R, lambda);
     e2 += (c[i] - exact) * (c[i] - exact);
     x2 += exact * exact;
@@ -106,10 +131,23 @@ OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
   return out;
 }
 
+std::vector<OgataBanksLevel> run_peclet_cases(const VerifyOptions& options) {
+  const Scene scene(options.scenes_dir + "/ogata-banks.prm", {});
+  const auto& prm = scene.parameters();
+  const double v =
+      prm.tuples("sph.transport.darcy_flux")[0][0] / prm.real("sph.transport.porosity");
+  const int level = 2;
+  const double dp = 0.01 / std::pow(2.0, level);
+  std::vector<OgataBanksLevel> out;
+  for (double peclet : {1.0, 10.0, 100.0})
+    out.push_back(run_ogata_banks_level(options, level, OgataBanksVariant::plain, v * dp / peclet));
+  return out;
+}
+
 int verify_ogata_banks(const VerifyOptions& options) {
   bool met = true;
   std::vector<std::vector<double>> profile;
-  for (int variant = 0; variant < 3; ++variant) {
+  for (int variant = 0; variant < 4; ++variant) {
     std::vector<std::vector<double>> rows;
     std::vector<LevelResult> levels;
     OgataBanksLevel finest;
@@ -136,16 +174,39 @@ int verify_ogata_banks(const VerifyOptions& options) {
     write_table(options.output_dir + "/" + stem + ".csv",
                 {"level", "dp [m]", "particles", "steps", "sub-steps per step (most)", "wall [s]",
                  "error (L2 of c - c_exact, relative)", "max |c - c_exact|", "c min", "c max",
-                 "solute balance error", "observed order", "passed"},
+                 "solute balance error", "max |q - q_uniform| / q", "observed order", "passed"},
                 rows);
     for (std::size_t i = 0; i < finest.x.size(); ++i)
       profile.push_back({double(variant), finest.x[i], finest.c[i], finest.exact[i]});
     met = met && levels.back().passed;
   }
-  write_table(
-      options.output_dir + "/ogata-banks-profile.csv",
-      {"variant (0 plain, 1 sorption R = 2, 2 decay 1e-4 1/s)", "x [m]", "c / c0", "c / c0 exact"},
-      profile);
+  // The stiff cases: the grid Peclet number 1, 10, 100.
+  {
+    std::vector<std::vector<double>> rows;
+    const double peclet[] = {1, 10, 100};
+    int k = 0;
+    for (const auto& l : run_peclet_cases(options)) {
+      rows.push_back({peclet[k], l.result.dp, double(l.result.particles), double(l.result.steps),
+                      l.result.wall_seconds, l.l2_error, l.max_error, l.c_min, l.c_max,
+                      l.balance_error});
+      std::ostringstream m;
+      m << "  ogata-banks grid Peclet " << peclet[k] << ": L2 error " << 100 * l.l2_error
+        << " %, c in [" << l.c_min << ", " << l.c_max << "]";
+      core::Log::info(m.str());
+      // Within [0, 1] to 1e-3 (the bound) at every Peclet number.
+      met = met && l.c_min >= -1e-3 && l.c_max <= 1 + 1e-3;
+      ++k;
+    }
+    write_table(options.output_dir + "/ogata-banks-peclet.csv",
+                {"grid Peclet v dp / D", "dp [m]", "particles", "steps", "wall [s]",
+                 "error (L2 of c - c_exact, relative)", "max |c - c_exact|", "c min", "c max",
+                 "solute balance error"},
+                rows);
+  }
+  write_table(options.output_dir + "/ogata-banks-profile.csv",
+              {"variant (0 plain, 1 sorption R = 2, 2 decay 1e-4 1/s, 3 flux from heads)", "x [m]",
+               "c / c0", "c / c0 exact"},
+              profile);
   return met ? 0 : 1;
 }
 

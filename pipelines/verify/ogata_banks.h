@@ -22,8 +22,9 @@ double ogata_banks(double x, double t, double v, double D, double R = 1, double 
 /// The scaled complementary error function exp(z^2) erfc(z), z >= 0.
 double erfcx(double z);
 
-/// The three variants of the case.
-enum class OgataBanksVariant { plain, sorption, decay };
+/// The variants of the case: the uniform flux of the scene, plain, with sorption and with
+/// decay; and the plain case with its flux from heads at the two faces (flow = darcy).
+enum class OgataBanksVariant { plain, sorption, decay, darcy };
 
 struct OgataBanksLevel {
   LevelResult result;           ///< error: the L2 error below
@@ -35,11 +36,17 @@ struct OgataBanksLevel {
   double balance_error = 0;
   double wall_exchange = 0;         ///< net solute exchanged with the impermeable walls / in [-]
   int substeps = 0;                 ///< most sub-steps in a step
+  double flux_error = 0;            ///< max |q - q_scene| / |q_scene| over the medium (darcy) [-]
   std::vector<double> x, c, exact;  ///< the profile along the strip's middle row
 };
 
-/// Runs level k (dp = 0.01 m / 2^k) of the variant.
+/// Runs level k (dp = 0.01 m / 2^k) of the variant; dispersion, if positive, replaces the
+/// scene's D [m2/s].
 OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
-                                      OgataBanksVariant variant);
+                                      OgataBanksVariant variant, double dispersion = 0);
+
+/// The stiff cases of the transport: the plain front at dp = 2.5 mm with D set for the grid
+/// Peclet numbers v dp / D = 1, 10 and 100.
+std::vector<OgataBanksLevel> run_peclet_cases(const VerifyOptions& options);
 
 }  // namespace geohazard::pipelines

@@ -35,6 +35,7 @@ int verify_pond_column(const VerifyOptions& options);
 int verify_rainfall_column(const VerifyOptions& options);
 int verify_charny_sph(const VerifyOptions& options);
 int verify_ogata_banks(const VerifyOptions& options);
+int verify_henry(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {
@@ -134,6 +135,10 @@ const std::vector<VerificationCase>& verification_cases() {
        "solute transport: a front advected and dispersed into a fixed porous medium "
        "(plain, with linear sorption, with first-order decay) against Ogata & Banks (1961)",
        verify_ogata_banks},
+      {"henry",
+       "density-dependent flow and transport: the steady saltwater wedge of the Henry problem "
+       "(b = 0.1) against the semi-analytical Fourier-Galerkin solution",
+       verify_henry},
   };
   return cases;
 }

@@ -188,6 +188,16 @@ const std::vector<BadCase> cases = {
     scene("transport_flow_through_a_wall", "transport_strip.prm",
           {"sph.transport.darcy_flux", "crosses the impermeable wall"})
         .with_args({"--set", "sph.transport.boundaries="}),
+    scene("transport_darcy_without_a_head", "transport_strip.prm",
+          {"sph.transport.heads", "needs a box of walls at a head"})
+        .with_args({"--set", "sph.transport.flow=darcy", "--set", "sph.transport.darcy_flux=0, 0"}),
+    scene("transport_heads_without_darcy", "transport_strip.prm",
+          {"sph.transport.heads", "need flow = darcy"})
+        .with_args({"--set", "sph.transport.heads=-1, -1, 0.00001, 1: head 1"}),
+    scene("transport_darcy_with_a_uniform_flux", "transport_strip.prm",
+          {"sph.transport.darcy_flux", "computes the flux from the heads"})
+        .with_args({"--set", "sph.transport.flow=darcy", "--set",
+                    "sph.transport.heads=-1, -1, 0.00001, 1: head 1"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "pipelines/verify/henry.h"
 #include "pipelines/verify/ogata_banks.h"
 #include "sph/dispersion_weight.h"
 #include "sph/kernels.h"
@@ -188,6 +189,26 @@ TEST(Transport, DispersionOfAFullTensorConvergesAtSecondOrder) {
     EXPECT_GT(std::log2(e2 / e3), 1.8) << alpha_L << ": " << e2 << " " << e3;
     EXPECT_LT(e3, 1e-3) << alpha_L;
   }
+}
+
+TEST(HenryReference, ConvergesInTruncationAndHoldsItsBoundaryConditions) {
+  // Henry's a = 0.264, b = 0.1, xi = 2 (verification_cases.md).
+  const auto coarse = pipelines::henry_reference(0.264, 0.1, 2, 12, 24);
+  const auto fine = pipelines::henry_reference(0.264, 0.1, 2, 16, 32);
+  EXPECT_LE(fine.newton_iterations, 10);
+  // The 0.5 isochlor's toe on the base: 1.3759 d from the inland face (0.6241 d from the sea) at
+  // 16 x 33 modes; 12 x 25 modes move it by 3e-4 d.
+  EXPECT_NEAR(coarse.isochlor(0.5, 0), fine.isochlor(0.5, 0), 1e-3);
+  EXPECT_GT(2 - fine.isochlor(0.5, 0), 0.55);
+  EXPECT_LT(2 - fine.isochlor(0.5, 0), 0.70);
+  for (double y : {0.0, 0.3, 0.8, 1.0}) {
+    EXPECT_NEAR(fine.concentration(0, y), 0.0, 1e-12);
+    EXPECT_NEAR(fine.concentration(2, y), 1.0, 1e-12);
+  }
+  // The wedge: salt at the sea's base, the isochlors leaning towards the sea upwards.
+  EXPECT_LT(fine.isochlor(0.5, 0), fine.isochlor(0.5, 0.5));
+  EXPECT_LT(fine.isochlor(0.25, 0), fine.isochlor(0.5, 0));
+  EXPECT_LT(fine.isochlor(0.5, 0), fine.isochlor(0.75, 0));
 }
 
 }  // namespace
