@@ -58,6 +58,10 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
   s.add_real(section, "solute_viscosity", 0, 0, 1e3, "Pa s",
              "dynamic viscosity mu_s of the water at c = c_0 (mu linear in c); 0 takes "
              "fluid_viscosity");
+  s.add_tuples(section, "sources", "", 3, "-",
+               "point sources of solute: ';'-separated x, y, M with the position [m] and the mass "
+               "rate M per metre of thickness, in units of c_0 m3/s per m (e.g. kg/s per m for "
+               "c_0 = 1 kg/m3), each given to the particle of the medium nearest its point");
   s.add_text(section, "heads", "",
              "flow = darcy: ';'-separated boxes of wall particles, 'x0, y0, x1, y1: head H' "
              "(freshwater head H [m] on the wall surface), 'x0, y0, x1, y1: sea Z' (sea water of "
@@ -143,6 +147,13 @@ void TransportModule::read_boxes(const core::Parameters& prm) {
     wall_boxes_.push_back(w);
   }
   source_file_ = prm.source_file();
+  for (const auto& t : prm.tuples("sph.transport.sources")) {
+    if (!(t[2] >= 0) || !std::isfinite(t[2]))
+      throw core::InputError(prm.source_file(), "sph.transport.sources",
+                             "a mass rate below 0 or not finite in source " +
+                                 std::to_string(point_sources_.size() + 1));
+    point_sources_.push_back({t[0], t[1], t[2], -1});
+  }
 }
 
 std::vector<Field> TransportModule::fields() const {
@@ -166,6 +177,7 @@ void TransportModule::check_particles(const ParticleSet& ps) const {
                               "would hold no concentration");
   check_wall_boxes_hold_walls(head_boxes_, ps, source_file_, "sph.transport.heads",
                               "would hold no head");
+  source_particles(ps);  // each source near the medium
   if (flow_ == Flow::darcy) return;
   // A uniform flow must run along every impermeable wall: its mirror keeps q.
   const double qn = std::hypot(q_uniform_[0], q_uniform_[1]);
@@ -282,6 +294,32 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
       inverse_moment_[3 * i + 2] = -B[2] / det;
     }
   }
+}
+
+std::vector<long> TransportModule::source_particles(const ParticleSet& ps) const {
+  const double* x = ps.data(Field::position);
+  std::vector<long> out;
+  for (const auto& src : point_sources_) {
+    double best = 1e300;
+    long nearest = -1;
+    for (std::size_t i = 0; i < ps.n_active(); ++i) {
+      if (ps.kind()[i] != Kind::fluid) continue;
+      const double d2 =
+          (x[2 * i] - src.x) * (x[2 * i] - src.x) + (x[2 * i + 1] - src.y) * (x[2 * i + 1] - src.y);
+      if (d2 < best) {
+        best = d2;
+        nearest = static_cast<long>(i);
+      }
+    }
+    if (nearest < 0 || std::sqrt(best) > env_.dp) {
+      std::ostringstream m;
+      m << "the source at (" << src.x << ", " << src.y
+        << ") lies more than one spacing from every particle of the medium";
+      throw core::InputError(source_file_, "sph.transport.sources", m.str());
+    }
+    out.push_back(nearest);
+  }
+  return out;
 }
 
 void TransportModule::weights(const ParticleSet& ps) {
@@ -438,6 +476,10 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
     decayed += decay;
     rate[i] = (sum - decay) / storage_[i];
   }
+  for (const auto& src : point_sources_) {
+    rate[src.particle] += src.rate / storage_[src.particle];
+    in += src.rate;
+  }
   if (flux) {
     flux->in = in;
     flux->out = out;
@@ -457,6 +499,8 @@ void TransportModule::configuration_rates(ParticleSet& ps, const NeighbourList& 
     });
     built_ = nl.builds();
     n_active_ = ps.n_active();
+    const auto nearest = source_particles(ps);
+    for (std::size_t k = 0; k < nearest.size(); ++k) point_sources_[k].particle = nearest[k];
     if (flow_ == Flow::darcy) solve_flow(ps, 0);
     weights(ps);
   }

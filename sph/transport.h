@@ -92,6 +92,9 @@ class TransportModule : public Module {
   };
   void read_boxes(const core::Parameters& prm);
   void read_flow(const core::Parameters& prm);
+  /// The medium's particle nearest each point source; throws InputError when none lies within
+  /// one spacing.
+  std::vector<long> source_particles(const ParticleSet& ps) const;
   /// The heads over a step of dt [s] (0: steady), the pair fluxes (advect_) and the particles'
   /// Darcy flux (Field::darcy_flux).
   void solve_flow(ParticleSet& ps, double dt);
@@ -127,6 +130,11 @@ class TransportModule : public Module {
   DispersionWeight weight_;
   double laplacian_norm_ = 1, gradient_norm_ = 1;
 
+  struct PointSource {
+    double x, y, rate;  ///< position [m], mass rate [c_0 m3/s per m]
+    long particle;      ///< the medium's particle that takes it
+  };
+  std::vector<PointSource> point_sources_;
   std::vector<WallBox> wall_boxes_;
   std::string source_file_;
 

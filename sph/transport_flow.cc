@@ -74,6 +74,18 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
   auto rho_r = [&](double conc) { return beta * conc; };
   auto kappa = [&](double conc) { return K0_ * mu0_ / (mu0_ + (mu_s_ - mu0_) * conc); };
   auto z_of = [&](const double* p) { return p[0] * up[0] + p[1] * up[1]; };
+  // The head on the wall surface of wall particle j in a head or sea box hb.
+  auto surface_head = [&](std::uint32_t j, int hb) {
+    double b[2];
+    for (int d = 0; d < 2; ++d) b[d] = 0.5 * (x[2 * j + d] + image[2 * j + d]);
+    const double zs = z_of(b);
+    return head_boxes_[hb].word == "head" ? head_boxes_[hb].value
+                                          : zs + (rho_s_ / rho_f_) * (head_boxes_[hb].value - zs);
+  };
+  // The pair's conductance with the harmonic mean of the two particles' kappa.
+  auto conductance = [&](std::uint32_t e, double ki, double kj) {
+    return conduct_[e] * 2 * ki * kj / (ki + kj);
+  };
 
   // The unknowns: the heads of the medium's particles.
   std::vector<int> unknown(n, -1);
@@ -147,7 +159,7 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
       const std::uint32_t j = other_[e];
       const double zj = z_of(&x[2 * j]);
       if (kind[j] == Kind::fluid) {
-        const double kj = kappa(c[j]), w = conduct_[e] * 2 * ki * kj / (ki + kj);
+        const double w = conductance(e, ki, kappa(c[j]));
         diagonal += w;
         add(row, unknown[j], -w);
         rhs[row] -= w * 0.5 * (ri + rho_r(c[j])) * (zi - zj);
@@ -156,13 +168,8 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
       const int hb = head_box_[j];
       if (hb >= 0 && head_boxes_[hb].word != "inflow") {
         // At a head: h_j = 2 H_s - h_image, with H_s the head on the wall surface.
-        double b[2];
-        for (int d = 0; d < 2; ++d) b[d] = 0.5 * (x[2 * j + d] + image[2 * j + d]);
-        const double zs = z_of(b);
-        const double Hs = head_boxes_[hb].word == "head"
-                              ? head_boxes_[hb].value
-                              : zs + (rho_s_ / rho_f_) * (head_boxes_[hb].value - zs);
-        const double kj = kappa(wall_c[j]), w = conduct_[e] * 2 * ki * kj / (ki + kj);
+        const double Hs = surface_head(j, hb);
+        const double w = conductance(e, ki, kappa(wall_c[j]));
         diagonal += w;
         for (std::uint32_t k = image_first_[j]; k < image_first_[j + 1]; ++k)
           add(row, unknown[image_other_[k]], w * image_weight_[k]);
@@ -216,9 +223,8 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
       const double zj = z_of(&x[2 * j]);
       double hj, Q;
       if (kind[j] == Kind::fluid) {
-        const double kj = kappa(c[j]);
         hj = head_[j];
-        Q = conduct_[e] * 2 * ki * kj / (ki + kj) *
+        Q = conductance(e, ki, kappa(c[j])) *
             (head_[i] - hj + 0.5 * (ri + rho_r(c[j])) * (zi - zj));
       } else {
         double himg = 0;
@@ -226,15 +232,8 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
           himg += image_weight_[k] * head_[image_other_[k]];
         const int hb = head_box_[j];
         if (hb >= 0 && head_boxes_[hb].word != "inflow") {
-          double b[2];
-          for (int d = 0; d < 2; ++d) b[d] = 0.5 * (x[2 * j + d] + image[2 * j + d]);
-          const double zs = z_of(b);
-          const double Hs = head_boxes_[hb].word == "head"
-                                ? head_boxes_[hb].value
-                                : zs + (rho_s_ / rho_f_) * (head_boxes_[hb].value - zs);
-          const double kj = kappa(wall_c[j]);
-          hj = 2 * Hs - himg;
-          Q = conduct_[e] * 2 * ki * kj / (ki + kj) *
+          hj = 2 * surface_head(j, hb) - himg;
+          Q = conductance(e, ki, kappa(wall_c[j])) *
               (head_[i] - hj + 0.5 * (ri + rho_r(wall_c[j])) * (zi - zj));
         } else {
           hj = himg + (image_phi_buoyancy[j] - rho_r(image_c[j]) * zj);

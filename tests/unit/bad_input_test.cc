@@ -188,6 +188,9 @@ const std::vector<BadCase> cases = {
     scene("transport_flow_through_a_wall", "transport_strip.prm",
           {"sph.transport.darcy_flux", "crosses the impermeable wall"})
         .with_args({"--set", "sph.transport.boundaries="}),
+    scene("transport_source_outside_the_medium", "transport_strip.prm",
+          {"sph.transport.sources", "more than one spacing"})
+        .with_args({"--set", "sph.transport.sources=0.5, 0.02, 1e-7"}),
     scene("transport_darcy_without_a_head", "transport_strip.prm",
           {"sph.transport.heads", "needs a box of walls at a head"})
         .with_args({"--set", "sph.transport.flow=darcy", "--set", "sph.transport.darcy_flux=0, 0"}),

@@ -11,6 +11,7 @@
 
 #include "pipelines/verify/henry.h"
 #include "pipelines/verify/ogata_banks.h"
+#include "pipelines/verify/point_source.h"
 #include "sph/dispersion_weight.h"
 #include "sph/kernels.h"
 #include "tests/unit/lattice_block.h"
@@ -85,11 +86,17 @@ Moments lattice_moments(const DispersionWeight& w, double a, double theta, doubl
   return m;
 }
 
-TEST(DispersionWeight, IsBrookshawsWhereDispersionIsIsotropic) {
-  const double dp = 0.01;
-  WendlandC2<2> kernel(1.5 * dp);
+/// The weight calibrated at dp = 0.01 m, h = 1.5 dp.
+struct CalibratedWeight {
+  double dp = 0.01;
+  WendlandC2<2> kernel{1.5 * 0.01};
   DispersionWeight w;
-  w.calibrate(kernel, dp, 0.01 * kernel.h * kernel.h);
+  CalibratedWeight() { w.calibrate(kernel, dp, 0.01 * kernel.h * kernel.h); }
+};
+
+TEST(DispersionWeight, IsBrookshawsWhereDispersionIsIsotropic) {
+  const CalibratedWeight cw;
+  const auto& w = cw.w;
   for (double theta : {0.0, 0.3, 1.7})
     for (double e : {0.0, 0.6, 2.2})
       EXPECT_NEAR(w(1.0, std::cos(theta), std::sin(theta), std::cos(e), std::sin(e)), 1.0, 1e-9);
@@ -97,10 +104,8 @@ TEST(DispersionWeight, IsBrookshawsWhereDispersionIsIsotropic) {
 
 TEST(DispersionWeight, LatticeMomentIsTheDispersionTensorAtAnyOrientation) {
   // Off the table's nodes in ratio and angle: the second moment is I + (a - 1) v v^T.
-  const double dp = 0.01;
-  WendlandC2<2> kernel(1.5 * dp);
-  DispersionWeight w;
-  w.calibrate(kernel, dp, 0.01 * kernel.h * kernel.h);
+  const CalibratedWeight cw;
+  const auto& [dp, kernel, w] = cw;
   for (double a : {2.5, 7.3, 40.0})
     for (double theta : {0.1, 0.37, 1.0, 2.5}) {
       const Moments m = lattice_moments(w, a, theta, dp, kernel);
@@ -115,10 +120,8 @@ TEST(DispersionWeight, IsPositiveForFlowAlongTheLatticeAxesAndDiagonals) {
   // The cases with flow along x (Ogata-Banks, a point source in uniform flow) keep a positive
   // weight up to D_L / D_T = 100; off these directions it stays positive to about a = 5
   // (docs/design.md, "Solute transport").
-  const double dp = 0.01;
-  WendlandC2<2> kernel(1.5 * dp);
-  DispersionWeight w;
-  w.calibrate(kernel, dp, 0.01 * kernel.h * kernel.h);
+  const CalibratedWeight cw;
+  const auto& [dp, kernel, w] = cw;
   for (double a : {3.0, 10.0, 100.0})
     for (double theta : {0.0, M_PI / 4, M_PI / 2, 3 * M_PI / 4}) {
       EXPECT_GT(lattice_moments(w, a, theta, dp, kernel).smallest, 0.0) << a << " " << theta;
@@ -209,6 +212,34 @@ TEST(HenryReference, ConvergesInTruncationAndHoldsItsBoundaryConditions) {
   EXPECT_LT(fine.isochlor(0.5, 0), fine.isochlor(0.5, 0.5));
   EXPECT_LT(fine.isochlor(0.25, 0), fine.isochlor(0.5, 0));
   EXPECT_LT(fine.isochlor(0.5, 0), fine.isochlor(0.75, 0));
+}
+
+TEST(WilsonMiller, SolvesTheSteadyAdvectionDispersionEquation) {
+  // D_L c_xx + D_T c_yy - v c_x = 0 away from the source, by central differences.
+  const double M = 1e-7, n = 0.35, v = 1e-5, DL = 1e-7, DT = 1e-8, h = 1e-4;
+  auto c = [&](double x, double y) { return pipelines::wilson_miller(x, y, M, n, v, DL, DT); };
+  for (const auto& [x, y] :
+       {std::pair{0.05, 0.002}, std::pair{0.1, -0.005}, std::pair{-0.01, 0.001}}) {
+    const double cxx = (c(x + h, y) - 2 * c(x, y) + c(x - h, y)) / (h * h);
+    const double cyy = (c(x, y + h) - 2 * c(x, y) + c(x, y - h)) / (h * h);
+    const double cx = (c(x + h, y) - c(x - h, y)) / (2 * h);
+    const double scale = v * std::abs(cx) + DL * std::abs(cxx) + DT * std::abs(cyy);
+    EXPECT_LT(std::abs(DL * cxx + DT * cyy - v * cx), 1e-3 * scale) << x << " " << y;
+  }
+  // The mass rate: the advective and dispersive flux n (v c - D_L c_x) through a section
+  // downstream carries M (the dispersive part is D_L / (2 v x) of it: 2.5 % at x = 0.2 m).
+  double flux = 0;
+  const double dy = 1e-5;
+  for (double y = -0.2; y < 0.2; y += dy) {  // 10 plume widths sqrt(2 D_T x / v) each side
+    const double ym = y + 0.5 * dy;
+    const double cx = (c(0.2 + h, ym) - c(0.2 - h, ym)) / (2 * h);
+    flux += n * (v * c(0.2, ym) - DL * cx) * dy;
+  }
+  EXPECT_NEAR(flux / M, 1.0, 1e-3);
+  // The asymptotic branch meets K0 at v r / (2 D_L) = 50 (x = 1 m).
+  EXPECT_NEAR(pipelines::wilson_miller(1.0 - 1e-9, 0, M, n, v, DL, DT) /
+                  pipelines::wilson_miller(1.0 + 1e-9, 0, M, n, v, DL, DT),
+              1.0, 1e-6);
 }
 
 }  // namespace
