@@ -1,13 +1,18 @@
 #include "pipelines/verify/henry.h"
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/clock.h"
 #include "core/log.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
@@ -293,6 +298,93 @@ HenryLevel run_henry_level(const VerifyOptions& options, int level, bool open_se
   return out;
 }
 
+namespace {
+/// The toe of the 0.5 isochlor on the base row from the sea, and the particles' c in id order.
+struct WedgeState {
+  double toe = 0;
+  std::vector<double> c;
+};
+WedgeState wedge_state(const sph::ParticleSet& ps, double dp, double L) {
+  const double* x = ps.data(sph::Field::position);
+  const double* c = ps.data(sph::Field::concentration);
+  std::vector<std::pair<double, double>> row;
+  WedgeState s;
+  std::vector<std::pair<int, double>> by_id;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    by_id.emplace_back(ps.id()[i], c[i]);
+    if (std::abs(x[2 * i + 1] - 0.5 * dp) < 0.25 * dp) row.emplace_back(x[2 * i], c[i]);
+  }
+  std::sort(row.begin(), row.end());
+  std::sort(by_id.begin(), by_id.end());
+  s.toe = L - row_isochlor(row, 0.5);
+  for (const auto& [id, ci] : by_id) s.c.push_back(ci);
+  return s;
+}
+}  // namespace
+
+WedgeLevel run_wedge_level(const VerifyOptions& options, int level) {
+  namespace fs = std::filesystem;
+  const double dp = 0.1 / std::pow(2.0, level);
+  const std::string scene_file = options.scenes_dir + "/henry.prm";
+  const double heads[2] = {1.036, 1.030};
+  auto overrides = [&](int k, double end) {
+    std::ostringstream h;
+    h.precision(17);
+    h << "sph.transport.heads=-1, -1, 0.00001, 2: head " << heads[k]
+      << "; 1.99999, -1, 3, 2: sea 1";
+    return std::vector<std::string>{setting("sph.dp", dp), h.str(), setting("sph.end_time", end),
+                                    "output.checkpoint_wall_seconds=1e9",
+                                    "output.visual_interval=0"};
+  };
+  const Scene probe(scene_file, {});
+  const double T = probe.parameters().real("sph.end_time");
+  const double L = probe.parameters().tuples("geometry.tank")[0][2];
+  WedgeLevel out;
+  out.dp = dp;
+  out.head_a = heads[0];
+  out.head_b = heads[1];
+  const auto t0 = std::chrono::steady_clock::now();
+  WedgeState rest[2], changed[2];
+  std::string checkpoint[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string name =
+        "henry-wedge-level" + std::to_string(level) + "-head" + std::to_string(k);
+    const CaseRun run = run_case(options, scene_file, overrides(k, T), name);
+    rest[k] = wedge_state(run.scene->sph_stage()->particles(), dp, L);
+    out.particles = run.result.n_fluid + run.result.n_wall;
+    for (const auto& e : fs::directory_iterator(run.output_dir + "/state"))
+      if (e.path().extension() == ".h5" && e.path().string() > checkpoint[k])
+        checkpoint[k] = e.path().string();
+  }
+  // From each steady state with the other head, for twice as long as from rest.
+  for (int k = 0; k < 2; ++k) {
+    const int other = 1 - k;
+    Scene scene(scene_file, overrides(other, 3 * T));
+    sph::SphStage& stage = *scene.sph_stage();
+    stage.set_progress(false);
+    stage.restore(checkpoint[k]);
+    const std::string dir = options.output_dir + "/runs/henry-wedge-level" + std::to_string(level) +
+                            "-from" + std::to_string(k);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir);
+    if (options.threads > 0) omp_set_num_threads(options.threads);
+    stage.run(dir);
+    changed[other] = wedge_state(stage.particles(), dp, L);
+  }
+  out.toe_a = rest[0].toe;
+  out.toe_b = rest[1].toe;
+  out.toe_a_from_b = changed[0].toe;
+  out.toe_b_from_a = changed[1].toe;
+  for (std::size_t i = 0; i < rest[0].c.size(); ++i) {
+    out.c_error_a = std::max(out.c_error_a, std::abs(changed[0].c[i] - rest[0].c[i]));
+    out.c_error_b = std::max(out.c_error_b, std::abs(changed[1].c[i] - rest[1].c[i]));
+  }
+  out.wall_seconds = core::seconds_since(t0);
+  return out;
+}
+
 int verify_henry(const VerifyOptions& options) {
   // Henry's a and b from the scene's constants: a = Q / (K d (rho_s - rho_0) / rho_0),
   // b = n D / Q, with Q the inflow per metre of the inland face.
@@ -361,6 +453,28 @@ int verify_henry(const VerifyOptions& options) {
     // The open sea is the variant reported beside Henry's condition, without a target.
     if (variant == 0 && !results.back().passed) status = 1;
   }
+  // The transient wedge, at the first two levels.
+  std::vector<std::vector<double>> rows;
+  for (int k = 0; k < std::min(2, options.levels); ++k) {
+    const WedgeLevel w = run_wedge_level(options, k);
+    rows.push_back({double(k), w.dp, double(w.particles), w.wall_seconds, w.toe_a, w.toe_b,
+                    w.toe_b_from_a, w.toe_a_from_b, w.c_error_b, w.c_error_a});
+    std::ostringstream m;
+    m << "  henry wedge level " << k << ": toe " << w.toe_a << " m at the inland head " << w.head_a
+      << " m, " << w.toe_b << " m at " << w.head_b << " m (from rest); after the change of head "
+      << w.toe_b_from_a << " and " << w.toe_a_from_b << " m, c within " << w.c_error_b << " and "
+      << w.c_error_a << " of the steady states from rest";
+    core::Log::info(m.str());
+    // Each change reaches the steady state of its head, and lowering the head moves the wedge
+    // inland.
+    if (!(w.toe_b > w.toe_a) || w.c_error_a > 1e-3 || w.c_error_b > 1e-3) status = 1;
+  }
+  write_table(options.output_dir + "/henry-wedge.csv",
+              {"level", "dp [m]", "particles", "wall [s]", "toe at H = 1.036 m from rest [m]",
+               "toe at H = 1.030 m from rest [m]", "toe at 1.030 m from 1.036 m [m]",
+               "toe at 1.036 m from 1.030 m [m]", "max |c - c_rest| at 1.030 m",
+               "max |c - c_rest| at 1.036 m"},
+              rows);
   return status;
 }
 

@@ -55,4 +55,20 @@ struct HenryLevel {
 HenryLevel run_henry_level(const VerifyOptions& options, int level, bool open_sea,
                            const HenryReference& reference);
 
+/// The transient wedge: the Henry aquifer with the inland face at a head instead of an inflow,
+/// run to its steady state from fresh water at the head H_A (1.036 m) and at H_B (1.030 m),
+/// then from each steady state with the head changed to the other, for twice that time (the
+/// checkpoint of the first run restored with the second head). Lowering the inland head
+/// lets the wedge intrude; raising it pushes it back, each to the steady state of its head.
+struct WedgeLevel {
+  double dp = 0;
+  double head_a = 0, head_b = 0;              ///< the inland heads H_A, H_B [m]
+  double toe_a = 0, toe_b = 0;                ///< steady toes from rest, from the sea [m]
+  double toe_a_from_b = 0, toe_b_from_a = 0;  ///< reached after the change of head [m]
+  double c_error_b = 0, c_error_a = 0;        ///< max |c after the change - c from rest| [-]
+  double wall_seconds = 0;
+  std::size_t particles = 0;
+};
+WedgeLevel run_wedge_level(const VerifyOptions& options, int level);
+
 }  // namespace geohazard::pipelines

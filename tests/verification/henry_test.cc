@@ -1,7 +1,7 @@
 // The Henry problem in the transport module with the density-dependent flow
 // (pipelines/verify/henry.cc): the steady wedge's 0.5 isochlor toe against the Fourier-Galerkin
 // solution within 5 % at dp = 5 cm and closer than at 10 cm, its isochlors, the range of c,
-// the solute balance and the steady state.
+// the solute balance and the steady state; and the transient wedge between two inland heads.
 #include "pipelines/verify/henry.h"
 
 #include <gtest/gtest.h>
@@ -30,6 +30,23 @@ TEST(Henry, TheWedgeConvergesOnTheFourierGalerkinSolution) {
     EXPECT_LT(l->balance_error, 1e-10);
     EXPECT_LT(l->steady_change, 1e-4);  // steady: the toe still within 1e-4 over the last tenth
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(HenryWedge, LoweringTheInlandHeadLetsTheWedgeInAndRaisingItPushesItBack) {
+  // The inland face at a head: 1.036 m and 1.030 m (the sea's freshwater head is 1.025 m at the
+  // base), each run to its steady state from fresh water, then from the other's steady state.
+  // Measured at dp = 10 cm: the toe 0.357 and 0.477 m from the sea; after the changes c within
+  // 5e-5 of the steady states from rest.
+  const auto w = pipelines::run_wedge_level(testing_support::verify_options("henry-wedge"), 0);
+  EXPECT_GT(w.toe_b, w.toe_a + 0.05);
+  EXPECT_NEAR(w.toe_b_from_a, w.toe_b, 1e-3 * w.toe_b);
+  EXPECT_NEAR(w.toe_a_from_b, w.toe_a, 1e-3 * w.toe_a);
+  EXPECT_LT(w.c_error_b, 1e-3);
+  EXPECT_LT(w.c_error_a, 1e-3);
 }
 
 }  // namespace
