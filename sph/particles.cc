@@ -28,6 +28,7 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"pore_pressure", "Pa", 1, true, true},
     {"concentration", "-", 1, true, true},
     {"darcy_flux", "m/s", 0, true, true},
+    {"head", "m", 1, false, true},
 }};
 }  // namespace
 

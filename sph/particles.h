@@ -40,6 +40,7 @@ enum class Field : int {
                       ///< (then Field::stress is the total stress sigma' - u I)
   concentration,      ///< solute concentration c relative to the scene's reference c_0 [-]
   darcy_flux,         ///< Darcy flux q of the pore water through a fixed porous medium [m/s]
+  head,               ///< freshwater head h = p / (rho_0 g) + z of that water [m]
   count
 };
 

@@ -30,8 +30,8 @@ using core::seconds_since;
 
 const char* const visual_field_options =
     "velocity|pressure|density|mass|acceleration|density_rate|stress|plastic_strain|"
-    "volumetric_plastic_strain|separation_strain|pore_pressure|concentration|darcy_flux|id|kind|"
-    "material";
+    "volumetric_plastic_strain|separation_strain|pore_pressure|concentration|darcy_flux|head|id|"
+    "kind|material";
 
 std::string field_label(Field f) {
   return std::string(field_info(f).name) + " [" + field_info(f).unit + "]";

@@ -157,8 +157,10 @@ void TransportModule::read_boxes(const core::Parameters& prm) {
 }
 
 std::vector<Field> TransportModule::fields() const {
-  return {Field::concentration, Field::darcy_flux, Field::wall_image, Field::wall_mirror,
-          Field::acceleration};
+  std::vector<Field> f = {Field::concentration, Field::darcy_flux, Field::wall_image,
+                          Field::wall_mirror, Field::acceleration};
+  if (flow_ == Flow::darcy) f.push_back(Field::head);
+  return f;
 }
 
 void TransportModule::initialize(ParticleSet& ps) {

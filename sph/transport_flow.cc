@@ -210,8 +210,9 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
     ++factorizations_;
   }
   const Eigen::VectorXd h = solver_->solve(rhs);
+  double* head_field = ps.data(Field::head);
   for (std::size_t i = 0; i < n; ++i)
-    if (kind[i] == Kind::fluid) head_[i] = h[unknown[i]];
+    if (kind[i] == Kind::fluid) head_field[i] = head_[i] = h[unknown[i]];
 
   // The pair fluxes and the particles' Darcy flux.
   for (std::size_t i = 0; i < n; ++i) {

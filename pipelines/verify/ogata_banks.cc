@@ -100,8 +100,16 @@ OgataBanksLevel run_ogata_banks_level(const VerifyOptions& options, int level,
   };
   std::vector<Point> row;
   const double* q = ps.data(sph::Field::darcy_flux);
+  const double* head = ps.has(sph::Field::head) ? ps.data(sph::Field::head) : nullptr;
+  const double L = prm.tuples("geometry.tank")[0][2];
+  const double K = prm.real("sph.transport.hydraulic_conductivity");
   for (std::size_t i = 0; i < ps.n_active(); ++i) {
     if (ps.kind()[i] != sph::Kind::fluid) continue;
+    // Between the heads 1 + q L / K and 1 m the head falls linearly.
+    if (head)
+      out.head_error =
+          std::max(out.head_error,
+                   std::abs(head[i] - (1 + q_scene * (L - x[2 * i]) / K)) / (q_scene * L / K));
     out.flux_error =
         std::max(out.flux_error, std::hypot(q[2 * i] - q_scene, q[2 * i + 1]) / q_scene);
     const double exact = ogata_banks(x[2 * i], t, v, D, R, lambda);

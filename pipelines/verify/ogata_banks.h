@@ -36,6 +36,7 @@ struct OgataBanksLevel {
   double balance_error = 0;
   double wall_exchange = 0;         ///< net solute exchanged with the impermeable walls / in [-]
   int substeps = 0;                 ///< most sub-steps in a step
+  double head_error = 0;            ///< max |h - h_exact| / (q L / K), the head linear (darcy) [-]
   double flux_error = 0;            ///< max |q - q_scene| / |q_scene| over the medium (darcy) [-]
   std::vector<double> x, c, exact;  ///< the profile along the strip's middle row
 };

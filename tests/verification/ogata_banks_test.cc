@@ -35,6 +35,7 @@ TEST_P(OgataBanksVariants, ConvergesBelowOnePercentAndConservesTheSolute) {
     // The flow from two heads is the uniform flux to round-off (measured 4e-11).
     if (GetParam() == pipelines::OgataBanksVariant::darcy) {
       EXPECT_LT(l.flux_error, 1e-8) << "level " << level;
+      EXPECT_LT(l.head_error, 1e-8) << "level " << level;  // and the head linear
     }
     EXPECT_LE(l.c_max, 1.0) << l.variant << " level " << level;
   }
