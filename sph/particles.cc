@@ -29,6 +29,7 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"concentration", "-", 1, true, true},
     {"darcy_flux", "m/s", 0, true, true},
     {"head", "m", 1, false, true},
+    {"wall_normal_force", "N", 1, true, true},
 }};
 }  // namespace
 

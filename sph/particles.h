@@ -41,6 +41,8 @@ enum class Field : int {
   concentration,      ///< solute concentration c relative to the scene's reference c_0 [-]
   darcy_flux,         ///< Darcy flux q of the pore water through a fixed porous medium [m/s]
   head,               ///< freshwater head h = p / (rho_0 g) + z of that water [m]
+  wall_normal_force,  ///< normal force of a friction wall particle on its soil neighbours that its
+                      ///< friction takes, relaxed with sph.soil.wall_friction_time [N/m in 2D, N]
   count
 };
 

@@ -234,6 +234,12 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
                   "times the normal one)");
   s.add_real(section, "wall_friction_angle", 20, 0, 89, "deg",
              "basal friction angle delta of wall_condition = friction");
+  s.add_real(section, "wall_friction_time", 0, 0, 10, "s",
+             "relaxation time t_N of the normal force the friction of wall_condition = friction "
+             "takes: dN~/dt = (N - N~) / t_N (a Prakash-Clifton regularisation; 0: the "
+             "instantaneous normal force, plain Coulomb). Elastic bodies without damping slide "
+             "unstably under plain Coulomb friction; a t_N of several periods of their "
+             "lowest modes keeps the friction off them");
   s.add_selection(section, "initial_stress", "k0", "k0|zero|file",
                   "initial effective stress: sigma_v = -rho_0 g depth below the top of each "
                   "block and sigma_h = K0 sigma_v; zero; or read from initial_stress_file");
@@ -525,6 +531,11 @@ SoilModule::SoilModule(const core::Parameters& prm, const Environment& env)
           : wall == "friction" ? Wall::friction
                                : Wall::no_slip;
   rough_ = wall == "rough";
+  friction_time_ = prm.real("sph.soil.wall_friction_time");
+  if (friction_time_ > 0 && wall_ != Wall::friction)
+    throw core::InputError(file, "sph.soil.wall_friction_time",
+                           "a relaxation time of the friction's normal force needs "
+                           "sph.soil.wall_condition = friction");
   separation_ = prm.boolean("sph.soil.separation");
   if (pore_ != PorePressure::none && (wall_ == Wall::friction || rough_))
     throw core::InputError(file, "sph.soil.wall_condition",
@@ -556,6 +567,7 @@ std::vector<Field> SoilModule::fields() const {
   if (wall_ != Wall::no_slip) {
     f.push_back(Field::wall_image);
     f.push_back(Field::wall_velocity);
+    if (wall_ == Wall::friction) f.push_back(Field::wall_normal_force);
   } else if (pore_ == PorePressure::consolidating) {
     f.push_back(Field::wall_image);  // the walls lend phi at their images (soil_pore_flow.cc)
   }

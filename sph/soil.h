@@ -285,6 +285,7 @@ class SoilModule : public Module {
   double xi_l_;                  ///< local damping coefficient xi_l [-]
   double c_d_;                   ///< viscous damping coefficient C_d [1/s]
   double dt_ = 0;                ///< time step of the current step (friction limiter) [s]
+  double friction_time_ = 0;     ///< t_N of the friction walls' normal force [s]
   double mu_max_ = 0;            ///< max |mu_ij| of the last interaction [m/s]
   bool geometry_fresh_ = false;  ///< L_i and the wall normals belong to the current positions
   long plastic_updates_ = 0;
@@ -298,6 +299,9 @@ class SoilModule : public Module {
   /// 1 for a wall particle of a slip wall with soil near its image (wall_velocity holds the
   /// image velocity), 0 otherwise.
   std::vector<unsigned char> has_image_;
+  /// Friction walls, per wall particle: its friction force on its soil neighbours [N per unit
+  /// thickness in 2D], and the sum of their weights W_iw m_i / rho_i it is shared by.
+  std::vector<double> wall_friction_, wall_share_;
   /// Per particle sigma/rho^2 (xx, yy, xy) and rho, read by the 2D AVX2 momentum sum [Pa m6/kg2,
   /// kg/m3].
   std::vector<double> pair_record_;

@@ -464,6 +464,78 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   const double* rec = pair_record_.data();
 #endif
 
+  // Local damping against the unbalanced force, component by component (Cundall 1987), and
+  // viscous damping, on the acceleration a of soil particle i.
+  auto damp = [&](const std::size_t i, double* a) {
+    for (int d = 0; d < D; ++d) {
+      const double vd = v[D * i + d];
+      const double net = std::abs(a[d] + gravity[d]);
+      a[d] -= xi_l * net * (vd > 0 ? 1.0 : vd < 0 ? -1.0 : 0.0) + c_d * vd;
+    }
+  };
+  // One pair's term of the sums (the scalar form of the vector sums below): the acceleration of
+  // soil particle i by neighbour j into f, with Si = sigma_i / rho_i^2 and Ri = R_i; returns the
+  // pair's viscous mu (<= 0) for the time step.
+  auto pair_force = [&](const std::size_t i, const std::uint32_t j, const double* Si,
+                        const double* Ri, double* f) __attribute__((always_inline)) {
+    const double rho_i = rho[i];
+    double dx[D];
+    double r2 = 0;
+    for (int d = 0; d < D; ++d) {
+      dx[d] = x[D * i + d] - x[D * j + d];
+      r2 += dx[d] * dx[d];
+    }
+    const double r = std::sqrt(r2);
+    const double F = kernel.gradient_factor(r);
+    const bool wall_j = kind[j] == Kind::wall;
+    // Kernel gradient, corrected with (L_i + L_j)/2 (L_i at a wall).
+    double grad[D];
+    if (L) {
+      for (int a2 = 0; a2 < D; ++a2) {
+        double g = 0;
+        for (int b = 0; b < D; ++b) {
+          const double Lab = wall_j ? L[9 * i + 3 * a2 + b]
+                                    : 0.5 * (L[9 * i + 3 * a2 + b] + L[9 * j + 3 * a2 + b]);
+          g += Lab * dx[b];
+        }
+        grad[a2] = F * g;
+      }
+    } else {
+      for (int d = 0; d < D; ++d) grad[d] = F * dx[d];
+    }
+    const double rho_j = rho[j], m_j = m[j];
+    double dv[D], vx = 0;
+    relative_velocity<D>(v, v_wall, mirror, image, i, j, wall_j, slip, dv);
+    for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
+    const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
+    const double alpha_cij =
+        multi
+            ? alpha_pi * (table[material[i]].c_p +
+                          (wall_j ? 0.0 : 0.5 * (table[material[j]].c_p - table[material[i]].c_p)))
+            : alpha_c;
+    const double pi_ij = (-alpha_cij * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
+    const double inv_rho_j2 = 1.0 / (rho_j * rho_j), inv_rho_ij = 1.0 / (rho_i * rho_j);
+    const bool with_r = R && (has_r[i] || has_r[j]);
+    double f_eta = 0;
+    if (with_r) {
+      const double fw = kernel.w(r) * inv_w_dp;
+      f_eta = fw > 0 ? std::exp(as_eta * std::log(fw)) : 0.0;
+    }
+    double T[6];
+    for (int c = 0; c < 6; ++c) {
+      T[c] =
+          (multi ? (s[6 * i + c] + s[6 * j + c]) * inv_rho_ij : Si[c] + s[6 * j + c] * inv_rho_j2) -
+          (c < 3 ? pi_ij : 0.0);
+      if (with_r) T[c] += f_eta * (Ri[c] + R[6 * j + c]);
+    }
+    for (int a2 = 0; a2 < D; ++a2) {
+      double t = 0;
+      for (int b = 0; b < D; ++b) t += T[voigt[a2][b]] * grad[b];
+      f[a2] = m_j * t;
+    }
+    return mu;
+  };
+
 #pragma omp parallel for schedule(dynamic, 256) reduction(max : mu_max)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) {
@@ -545,67 +617,11 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
       }
     }
 #endif
-    // One pair's term of the sums (the scalar form of the vector sums above) into f; returns
-    // the pair's viscous mu (<= 0) for the time step.
     auto pair_term = [&](const std::uint32_t j, double* f) __attribute__((always_inline)) {
-      double dx[D];
-      double r2 = 0;
-      for (int d = 0; d < D; ++d) {
-        dx[d] = x[D * i + d] - x[D * j + d];
-        r2 += dx[d] * dx[d];
-      }
-      const double r = std::sqrt(r2);
-      const double F = kernel.gradient_factor(r);
-      const bool wall_j = kind[j] == Kind::wall;
-      // Kernel gradient, corrected with (L_i + L_j)/2 (L_i at a wall).
-      double grad[D];
-      if (L) {
-        for (int a2 = 0; a2 < D; ++a2) {
-          double g = 0;
-          for (int b = 0; b < D; ++b) {
-            const double Lab = wall_j ? L[9 * i + 3 * a2 + b]
-                                      : 0.5 * (L[9 * i + 3 * a2 + b] + L[9 * j + 3 * a2 + b]);
-            g += Lab * dx[b];
-          }
-          grad[a2] = F * g;
-        }
-      } else {
-        for (int d = 0; d < D; ++d) grad[d] = F * dx[d];
-      }
-      const double rho_j = rho[j], m_j = m[j];
-      double dv[D], vx = 0;
-      relative_velocity<D>(v, v_wall, mirror, image, i, j, wall_j, slip, dv);
-      for (int d = 0; d < D; ++d) vx += dv[d] * dx[d];
-      const double mu = vx < 0 ? h * vx / (r2 + eta2) : 0.0;
-      const double alpha_cij =
-          multi ? alpha_pi * (table[material[i]].c_p +
-                              (wall_j ? 0.0
-                                      : 0.5 * (table[material[j]].c_p - table[material[i]].c_p)))
-                : alpha_c;
-      const double pi_ij = (-alpha_cij * mu + beta * mu * mu) * 2.0 / (rho_i + rho_j);
-      const double inv_rho_j2 = 1.0 / (rho_j * rho_j), inv_rho_ij = 1.0 / (rho_i * rho_j);
-      const bool with_r = R && (has_r[i] || has_r[j]);
-      double f_eta = 0;
-      if (with_r) {
-        const double fw = kernel.w(r) * inv_w_dp;
-        f_eta = fw > 0 ? std::exp(as_eta * std::log(fw)) : 0.0;
-      }
-      double T[6];
-      for (int c = 0; c < 6; ++c) {
-        T[c] = (multi ? (s[6 * i + c] + s[6 * j + c]) * inv_rho_ij
-                      : Si[c] + s[6 * j + c] * inv_rho_j2) -
-               (c < 3 ? pi_ij : 0.0);
-        if (with_r) T[c] += f_eta * (Ri[c] + R[6 * j + c]);
-      }
-      for (int a2 = 0; a2 < D; ++a2) {
-        double t = 0;
-        for (int b = 0; b < D; ++b) t += T[voigt[a2][b]] * grad[b];
-        f[a2] = m_j * t;
-      }
-      return mu;
+      return pair_force(i, j, Si, Ri, f);
     };
-    // The wall reaction's normal part P_j f and tangential part f - P_j f, for the friction
-    // law and the rough wall's floor.
+    // The wall reaction's normal part P_j f and tangential part f - P_j f, for the rough
+    // wall's floor.
     auto add_wall_reaction = [&](const std::uint32_t j, const double* f) {
       for (int d = 0; d < D; ++d) {
         double fn = 0;
@@ -619,7 +635,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         double f[D];
         mu_i = std::max(mu_i, -pair_term(*it, f));
         for (int d = 0; d < D; ++d) a[d] += f[d];
-        if ((friction || rough) && kind[*it] == Kind::wall) add_wall_reaction(*it, f);
+        if (rough && kind[*it] == Kind::wall) add_wall_reaction(*it, f);
       }
     } else if (walls_apart) {
       // The wall neighbours the vector sums left out.
@@ -628,10 +644,10 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         double f[D];
         mu_i = std::max(mu_i, -pair_term(*it, f));
         for (int d = 0; d < D; ++d) a[d] += f[d];
-        if (friction || rough) add_wall_reaction(*it, f);
+        if (rough) add_wall_reaction(*it, f);
       }
     }
-    if (friction || rough) {
+    if (rough) {
       // The slip along the walls: the velocity less its part along the normal wall reaction.
       double an2 = 0;
       for (int d = 0; d < D; ++d) an2 += aw[d] * aw[d];
@@ -646,17 +662,7 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
         }
         vt_norm = std::sqrt(vt2);
       }
-      if (friction) {
-        // Coulomb friction against the slip: |a_t| <= tan(delta) |a_n| with a_n the normal
-        // wall reaction, limited so that it stops the tangential motion within the step.
-        if (an2 > 0) {
-          double limit = table[material[i]].tan_delta * an;
-          if (dt > 0) limit = std::min(limit, vt_norm / dt);
-          for (int d = 0; d < D; ++d) aw[d] = vt_norm > 0 ? -limit * vt[d] / vt_norm : 0.0;
-        } else {
-          for (int d = 0; d < D; ++d) aw[d] = 0;
-        }
-      } else if (vt_norm > 0 && table[material[i]].law.model() != SoilLaw::Model::elastic) {
+      if (vt_norm > 0 && table[material[i]].law.model() != SoilLaw::Model::elastic) {
         // A rough wall holds a sliding particle with at least the strength of its material:
         // the tangential wall reaction against the slip is raised to c' A / m_i + tan(phi') a_n
         // (A the particle's contact with the wall) where the stress alone transmits less, as
@@ -675,17 +681,112 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
     }
     if (surcharge)
       for (int d = 0; d < D; ++d) a[d] += surcharge[D * i + d];
-    for (int d = 0; d < D; ++d) {
-      if (friction) a[d] += aw[d];  // aw holds the friction traction alone by now
-      // Local damping against the unbalanced force, component by component (Cundall 1987).
-      const double vd = v[D * i + d];
-      const double net = std::abs(a[d] + gravity[d]);
-      a[d] -= xi_l * net * (vd > 0 ? 1.0 : vd < 0 ? -1.0 : 0.0) + c_d * vd;
-    }
+    // With friction walls the damping waits for the friction (below).
+    if (!friction) damp(i, a);
     for (int d = 0; d < D; ++d) acc[D * i + d] = a[d];
     mu_max = std::max(mu_max, mu_i);
   }
   mu_max_ = mu_max;
+  if (!friction) return;
+
+  // Coulomb friction of the friction walls, per wall particle (docs/design.md, "Friction on
+  // inclined walls"). Wall particle w pushes its soil neighbours i with the normal force
+  // N_w = sum_i m_i (P_w f_iw) . u_w (f_iw the pair's acceleration of i, u_w the unit vector
+  // towards its image), cut to compression and relaxed over t_N (sph.soil.wall_friction_time).
+  // The whole tangential reaction of w obeys Coulomb's law: its pair forces' tangential part
+  // F_t,w = sum_i m_i (I - P_w) f_iw, which a mirrored wall leaves where the shear stress varies
+  // near it, is replaced by R_w, the force that would stop the slip of its neighbours at the
+  // next half step (stick), v*_w = sum_i w_i (I - P_w) (v_i + dt (a_i + g)) / sum_i w_i with
+  // w_i = W_iw m_i / rho_i, cut to |R_w| <= tan(delta) N_w (slip). The difference R_w - F_t,w
+  // is shared out to the neighbours in proportion to w_i, and the damping follows.
+  wall_friction_.assign(D * n, 0.0);
+  wall_share_.assign(n, 0.0);
+  double* T = wall_friction_.data();
+  double* share = wall_share_.data();
+  const double* wall_img = ps.data(Field::wall_image);
+  double* normal_force = ps.data(Field::wall_normal_force);
+  // Implicit relaxation over the step: N~ += dt / (t_N + dt) (N - N~); t_N = 0 gives N~ = N.
+  const double relax = friction_time_ > 0 ? dt / (friction_time_ + dt) : 1.0;
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t w = 0; w < n; ++w) {
+    if (kind[w] != Kind::wall) continue;
+    if (!image[w]) {
+      normal_force[w] = 0;
+      continue;
+    }
+    double u[D], u2 = 0;
+    for (int d = 0; d < D; ++d) {
+      u[d] = wall_img[D * w + d] - x[D * w + d];
+      u2 += u[d] * u[d];
+    }
+    if (u2 <= 0) continue;
+    for (int d = 0; d < D; ++d) u[d] /= std::sqrt(u2);
+    double push = 0, tangential[D] = {}, slide[D] = {}, sum_w = 0, sum_w2m = 0, sum_tan = 0;
+    for (const std::uint32_t* it = nl.begin(w); it != nl.end(w); ++it) {
+      const std::uint32_t i = *it;
+      if (kind[i] != Kind::fluid) continue;
+      double r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = x[D * i + d] - x[D * w + d];
+        r2 += dx * dx;
+      }
+      const double inv_rho_i2 = 1.0 / (rho[i] * rho[i]);
+      double Si[6], Ri[6] = {0, 0, 0, 0, 0, 0};
+      for (int c = 0; c < 6; ++c) Si[c] = s[6 * i + c] * inv_rho_i2;
+      if (R)
+        for (int c = 0; c < 6; ++c) Ri[c] = R[6 * i + c];
+      double f[D], trial[D];
+      pair_force(i, static_cast<std::uint32_t>(w), Si, Ri, f);
+      const double wi = kernel.w(std::sqrt(r2)) * m[i] / rho[i];
+      for (int d = 0; d < D; ++d) trial[d] = v[D * i + d] + dt * (acc[D * i + d] + gravity[d]);
+      for (int d = 0; d < D; ++d) {
+        double pf = 0, pv = 0;
+        for (int b = 0; b < D; ++b) {
+          pf += normal_projector_ab(mirror, w, d, b) * f[b];
+          pv += normal_projector_ab(mirror, w, d, b) * trial[b];
+        }
+        push += m[i] * pf * u[d];
+        tangential[d] += m[i] * (f[d] - pf);
+        slide[d] += wi * (trial[d] - pv);
+      }
+      sum_w += wi;
+      sum_w2m += wi * wi / m[i];
+      sum_tan += wi * table[material[i]].tan_delta;
+    }
+    normal_force[w] += relax * (std::max(push, 0.0) - normal_force[w]);
+    if (sum_w <= 0) continue;
+    // A force R shared out by w_i changes the mean slip by R dt sum_i w_i^2 / m_i / S^2.
+    const double stop = dt > 0 ? sum_w * sum_w / (dt * sum_w2m) : 0.0;
+    double stick[D], stick2 = 0;
+    for (int d = 0; d < D; ++d) {
+      stick[d] = tangential[d] - stop * slide[d] / sum_w;
+      stick2 += stick[d] * stick[d];
+    }
+    const double limit = sum_tan / sum_w * normal_force[w], stick_norm = std::sqrt(stick2);
+    const double scale = stick_norm > limit ? limit / stick_norm : 1.0;
+    for (int d = 0; d < D; ++d) T[D * w + d] = scale * stick[d] - tangential[d];
+    share[w] = sum_w;
+  }
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    double a[D];
+    for (int d = 0; d < D; ++d) a[d] = acc[D * i + d];
+    const double vi = m[i] / rho[i];
+    for (const std::uint32_t* it = nl.begin(i); it != nl.end(i); ++it) {
+      const std::uint32_t w = *it;
+      if (kind[w] != Kind::wall || share[w] <= 0) continue;
+      double r2 = 0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = x[D * i + d] - x[D * w + d];
+        r2 += dx * dx;
+      }
+      const double part = kernel.w(std::sqrt(r2)) * vi / (share[w] * m[i]);
+      for (int d = 0; d < D; ++d) a[d] += part * T[D * w + d];
+    }
+    damp(i, a);
+    for (int d = 0; d < D; ++d) acc[D * i + d] = a[d];
+  }
 }
 
 void SoilModule::interact(ParticleSet& ps, const NeighbourList& nl) {

@@ -3,6 +3,8 @@
 // it stays. The acceleration is the slope of the block's mean velocity along the incline
 // against time (least squares over the second half of the run, after the gravity-loading
 // waves of the first instants).
+#include "pipelines/verify/soil_incline.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -17,16 +19,9 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double slope = 30 * pi / 180;
 constexpr double target = 0.02;  ///< relative error of the sliding acceleration
+}  // namespace
 
-struct InclineRun {
-  LevelResult result;
-  double delta_deg = 0;
-  double acceleration = 0;  ///< measured along the slope, downhill positive [m/s2]
-  double expected = 0;      ///< g (sin 30 - cos 30 tan delta), 0 when the block holds [m/s2]
-  double final_speed = 0;   ///< mean speed along the slope at the end [m/s]
-};
-
-InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
+InclineRun run_soil_incline(const VerifyOptions& options, int level, double delta_deg) {
   const double dp = 0.02 / std::pow(2.0, level);
   const std::string name = "soil-incline-delta" + std::to_string(int(delta_deg)) + "-level" +
                            std::to_string(level);
@@ -78,7 +73,6 @@ InclineRun run_one(const VerifyOptions& options, int level, double delta_deg) {
   }
   return out;
 }
-}  // namespace
 
 int verify_soil_incline(const VerifyOptions& options) {
   bool passed = true;
@@ -87,7 +81,7 @@ int verify_soil_incline(const VerifyOptions& options) {
     std::vector<std::vector<double>> rows;
     bool finest = false;
     for (int k = 0; k < options.levels; ++k) {
-      const InclineRun r = run_one(options, k, delta);
+      const InclineRun r = run_soil_incline(options, k, delta);
       finest = r.result.passed;
       rows.push_back({delta, double(k), r.result.dp, double(r.result.particles),
                       double(r.result.steps), r.result.wall_seconds, r.acceleration, r.expected,

@@ -144,6 +144,9 @@ const std::vector<BadCase> cases = {
     scene("surface_pressure_friction_wall", "consolidating_column.prm",
           {"sph.soil.surface_pressure", "friction"})
         .with_args({"--set", "sph.soil.wall_condition=friction"}),
+    scene("wall_friction_time_without_friction", "consolidating_column.prm",
+          {"sph.soil.wall_friction_time", "wall_condition = friction"})
+        .with_args({"--set", "sph.soil.wall_friction_time=0.01"}),
     scene("surface_pore_pressure_impermeable_surface", "consolidating_column.prm",
           {"sph.soil.surface_pore_pressure", "drained_surface = true"})
         .with_args({"--set", "sph.soil.drained_surface=false", "--set",
