@@ -2,7 +2,7 @@
 // soil and water bodies exchange energy through the water:soil interaction without creating
 // any, and the slide reaches the water in the range of Heller & Hager's (2010) experiments, so
 // that the wave-amplitude comparison of `geohazard verify slide-into-water` is within the
-// domain of their fit. (The amplitude itself is reported there, against its 30 % target.)
+// domain of their fit, and the first wave's largest amplitude lies within 30 % of it.
 #include <gtest/gtest.h>
 
 #include "pipelines/verify/slide_into_water.h"
@@ -10,7 +10,7 @@
 
 using namespace geohazard::pipelines;
 
-TEST(SlideIntoWater, TheBodiesExchangeEnergyWithoutCreatingItAndTheImpactLiesInTheFitsRange) {
+TEST(SlideIntoWater, TheBodiesExchangeEnergyAndTheWaveMeetsHellerAndHagersFit) {
   const SlideLevel l =
       run_slide_into_water_level(geohazard::testing_support::verify_options("slide-into-water"), 0);
   // Energy conservation: the mechanical energy of both bodies never rises above its initial
@@ -28,7 +28,11 @@ TEST(SlideIntoWater, TheBodiesExchangeEnergyWithoutCreatingItAndTheImpactLiesInT
   EXPECT_LT(l.S, 1.64);
   EXPECT_GT(l.M, 0.11);
   EXPECT_LT(l.M, 10.02);
-  // The wave was measured past the slide's deposit.
+  // The wave was measured past the slide's deposit, and its largest first crest lies within
+  // 30 % of a_M = (4/9) P^(4/5) h (both ways; measured 13.9 % above, with the ramp's normal
+  // force relaxed over 0.02 s; 49 % above under plain Coulomb friction).
   EXPECT_GT(l.measured, 0.0);
   EXPECT_GE(l.measured_at, 2.0);
+  EXPECT_NEAR(l.measured / l.predicted, 1.0, 0.30)
+      << "a_M " << l.measured << " m against " << l.predicted << " m";
 }
