@@ -41,3 +41,12 @@ add_custom_target(benchmark-seeding
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   USES_TERMINAL
   COMMENT "Coupling seeding benchmark on the dumpsite section (bench/run_seeding_benchmark.py)")
+# Flow and solute transport on the Henry problem at about 40k particles against water at the same
+# count, on 1 and 2 threads (bench/run_transport_benchmark.py; a few minutes):
+#   cmake --build <build dir> --target benchmark-transport
+add_custom_target(benchmark-transport
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_transport_benchmark.py --binary $<TARGET_FILE:geohazard>
+  DEPENDS geohazard
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  USES_TERMINAL
+  COMMENT "Henry transport benchmark against water (bench/run_transport_benchmark.py)")

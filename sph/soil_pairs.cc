@@ -689,8 +689,8 @@ void SoilModule::momentum_with(ParticleSet& ps, const NeighbourList& nl, const K
   mu_max_ = mu_max;
   if (!friction) return;
 
-  // Coulomb friction of the friction walls, per wall particle (docs/design.md, "Friction on
-  // inclined walls"). Wall particle w pushes its soil neighbours i with the normal force
+  // Coulomb friction of the friction walls, per wall particle (docs/design.md, "Friction
+  // walls"). Wall particle w pushes its soil neighbours i with the normal force
   // N_w = sum_i m_i (P_w f_iw) . u_w (f_iw the pair's acceleration of i, u_w the unit vector
   // towards its image), cut to compression and relaxed over t_N (sph.soil.wall_friction_time).
   // The whole tangential reaction of w obeys Coulomb's law: its pair forces' tangential part

@@ -257,6 +257,7 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
   conduct_.resize(entries);
   carry_.resize(entries);
   disperse_.resize(entries);
+  isotropic_.assign(alpha_L_ == alpha_T_ ? entries : 0, 0.0);
   advect_.resize(entries);
   grad_.resize(2 * entries);
   rel_.resize(2 * entries);
@@ -288,6 +289,10 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
       B[2] -= Vj * F * dx * dy;
       conduct_[e] = Vi * Vj * 2 * (-F) * r2 / (r2 + eta2) / laplacian_norm_;
       carry_[e] = Vi * 2 * Vj * F / gradient_norm_;
+      if (!isotropic_.empty()) {
+        const double r = std::sqrt(r2);
+        isotropic_[e] = weight_(1.0, 1.0, 0.0, dx / r, dy / r) * conduct_[e];
+      }
     }
     const double det = B[0] * B[1] - B[2] * B[2];
     if (std::abs(det) > 1e-12 * (B[0] * B[0] + B[1] * B[1])) {
@@ -354,6 +359,7 @@ void TransportModule::weights(const ParticleSet& ps) {
   }
   const double porosity = n_;
   const bool darcy = flow_ == Flow::darcy;
+  const bool isotropic = !isotropic_.empty(), mechanical = alpha_L_ > 0 || alpha_T_ > 0;
   long clamped = 0;
   double smax = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : clamped) reduction(max : smax)
@@ -367,11 +373,13 @@ void TransportModule::weights(const ParticleSet& ps) {
       // The volume of water that leaves i for j per second: the flow's own pair flux, or the
       // uniform flux through the pair.
       if (!darcy) advect_[e] = carry_[e] * (qx * dx + qy * dy);
-      // Dispersion at the pair's mean pore velocity.
-      const double v = std::hypot(qx, qy) / porosity;
+      // Dispersion at the pair's mean pore velocity (which only a dispersivity needs).
+      const double v = mechanical ? std::hypot(qx, qy) / porosity : 0.0;
       const double DL = alpha_L_ * v + D_star_, DT = alpha_T_ * v + D_star_;
       double d = 0;
-      if (DL > 0) {
+      if (isotropic) {
+        d = porosity * DT * isotropic_[e];
+      } else if (DL > 0) {
         const double a = DL / DT, r = std::hypot(dx, dy);
         if (a > DispersionWeight::largest_ratio) ++clamped;
         const double vx = v > 0 ? qx / (porosity * v) : 1.0, vy = v > 0 ? qy / (porosity * v) : 0.0;

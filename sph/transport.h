@@ -146,6 +146,9 @@ class TransportModule : public Module {
   std::vector<double> conduct_;         ///< V_i V_j 2 |F_ij| r^2 / (r^2 + eta^2) / lambda [m2]
   std::vector<double> carry_;           ///< V_i 2 V_j F_ij / lambda_1 [m2]
   std::vector<double> volume_;          ///< V_i [m3]
+  /// alpha_L = alpha_T: per entry, the pair weight of D_L / D_T = 1 times conduct_, which does
+  /// not depend on the flow's direction (computed once) [m2]; empty otherwise.
+  std::vector<double> isotropic_;
   std::vector<double> disperse_;        ///< V_i x the dispersive conductance of each entry [m3/s]
   std::vector<double> advect_;          ///< the water leaving i for j [m3/s]
   std::vector<double> grad_;            ///< V_j F_ij x_ij of each entry [1/m], 2 values
