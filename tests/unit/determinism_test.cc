@@ -65,13 +65,17 @@ void expect_identical(const sph::ParticleSet& a, const sph::ParticleSet& b) {
 namespace {
 /// The Bui collapse (Drucker-Prager, artificial stress) at dp = 0.01 m with the given walls,
 /// run on two threads, on one, and restarted from its first checkpoint: bitwise the same.
-void expect_soil_runs_identical(const std::string& wall_condition, const std::string& tag) {
+void expect_soil_runs_identical(const std::string& wall_condition, const std::string& tag,
+                                const std::vector<std::string>& extra = {}) {
   const std::string soil = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/bui-collapse.prm";
-  const std::vector<std::string> set = {"sph.dp=0.01", "sph.end_time=0.05",
-                                        "output.visual_interval=0.05",
-                                        "output.checkpoint_steps=200", "output.checkpoints_kept=100",
-                                        "sph.min_particles_per_thread=100",
-                                        "sph.soil.wall_condition=" + wall_condition};
+  std::vector<std::string> set = {"sph.dp=0.01",
+                                  "sph.end_time=0.05",
+                                  "output.visual_interval=0.05",
+                                  "output.checkpoint_steps=200",
+                                  "output.checkpoints_kept=100",
+                                  "sph.min_particles_per_thread=100",
+                                  "sph.soil.wall_condition=" + wall_condition};
+  set.insert(set.end(), extra.begin(), extra.end());
   auto run_soil = [&](int threads, const std::string& dir, const std::string& restart) {
     return run_scene(soil, set, threads, dir, restart)->sph_stage()->particles();
   };
@@ -106,6 +110,12 @@ TEST(Determinism, SoilOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
 TEST(Determinism, SoilFreeSlipWallsOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
   // Free-slip walls lend the soil velocity at their mirror images (image neighbour lists).
   expect_soil_runs_identical("free_slip", "soil-free-slip");
+}
+
+TEST(Determinism, SoilFrictionWallsOneAndTwoThreadsAndRestartGiveBitwiseIdenticalParticles) {
+  // Friction walls: the per-wall-particle passes and the relaxed normal force, which a restart
+  // reads back from the checkpoint (Field::wall_normal_force).
+  expect_soil_runs_identical("friction", "soil-friction", {"sph.soil.wall_friction_time=0.01"});
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalParticles) {
