@@ -86,6 +86,11 @@ class Module {
   /// False for a module whose particles stand still (a fixed porous medium carrying a solute):
   /// the stage then neither moves them nor puts the body force on them.
   virtual bool moves() const { return true; }
+  /// Columns the module adds to sph/summary.csv (each name with its unit), and their values
+  /// at a row, appended to row in the same order.
+  virtual std::vector<std::string> summary_columns() const { return {}; }
+  virtual void summary_values(const ParticleSet& /*particles*/,
+                              std::vector<double>& /*row*/) const {}
 };
 
 /// Declares the keys of every registered module.

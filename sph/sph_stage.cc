@@ -390,6 +390,10 @@ void SphStage::setup_output(const std::string& output_dir, bool restart) {
                                        : "kinetic energy of the runout bodies [J]");
     stop_energy_column_ = columns.size() - 1;
   }
+  // The modules' own columns, each named after its body where the scene has several.
+  for (const auto& b : bodies_)
+    for (const std::string& c : b.module->summary_columns())
+      columns.push_back(bodies_.size() > 1 ? b.name + ": " + c : c);
   summary_ = core::TimeSeries(output_dir_ + "/sph/summary.csv", columns);
   probes_->open(output_dir_ + "/sph");
   if (restart) {
@@ -492,6 +496,7 @@ void SphStage::write_summary_row() {
     row.insert(row.end(),
                {r.rear, r.runout_plus, r.runout_minus, r.moved_volume, r.mass_outside, ke_runout});
   }
+  for (const auto& b : bodies_) b.module->summary_values(b.particles, row);
   summary_.add_row(row);
 }
 
@@ -562,26 +567,36 @@ void SphStage::report_events() {
 
 void SphStage::write_outputs(bool force) {
   const double eps = 1e-12 * std::max(1.0, end_time_);
+  // The next output time past the current one: next + k interval with the least k that passes
+  // it, in one step (a step much longer than the interval, as in groundwater flow over years
+  // with the wall probes' 0.01 s, would otherwise take one addition per interval).
+  auto advance = [&](double& next, double interval) {
+    if (interval <= 0) {
+      next = 1e300;
+      return;
+    }
+    if (next > loop_.time + eps) return;
+    const double k = std::floor((loop_.time + eps - next) / interval) + 1;
+    next += k * interval;
+    while (next <= loop_.time + eps) next += interval;  // the rounding of k interval
+  };
   if (force || loop_.time + eps >= loop_.next_summary) {
     if (!summary_.active() || summary_.n_rows() == 0 || summary_.rows().back()[1] != loop_.step)
       write_summary_row();
-    while (loop_.next_summary <= loop_.time + eps)
-      loop_.next_summary += summary_interval_ > 0 ? summary_interval_ : 1e300;
+    advance(loop_.next_summary, summary_interval_);
     if (summary_interval_ == 0) loop_.next_summary = loop_.time;
   }
   if (!probes_->empty() && (force || loop_.time + eps >= loop_.next_probe)) {
     const auto t0 = Clock::now();
     probes_->sample(loop_.time, bodies_[probe_body_].particles, bodies_[probe_body_].grid);
     output_seconds_ += seconds_since(t0);
-    while (loop_.next_probe <= loop_.time + eps)
-      loop_.next_probe += probe_interval_ > 0 ? probe_interval_ : 1e300;
+    advance(loop_.next_probe, probe_interval_);
     if (probe_interval_ == 0) loop_.next_probe = loop_.time;
   }
   if (loop_.time + eps >= loop_.next_visual || force) {
     report_events();
     write_visual();
-    while (loop_.next_visual <= loop_.time + eps)
-      loop_.next_visual += visual_interval_ > 0 ? visual_interval_ : 1e300;
+    advance(loop_.next_visual, visual_interval_);
     const auto t0 = Clock::now();
     summary_.flush();
     probes_->flush();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -40,6 +41,10 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
              "first-order decay lambda of the dissolved and the sorbed solute");
   s.add_real(section, "initial_concentration", 0, 0, 1e12, "-",
              "concentration c / c_0 of the medium at t = 0");
+  s.add_real(section, "plume_concentration", 0.5, 1e-12, 1e12, "-",
+             "C_p of summary.csv's plume columns: the area of the medium where c >= C_p and "
+             "the bounds in x and y of its particles (the toe of a saltwater wedge is its "
+             "least x with C_p = 0.5 and the sea to the right)");
   s.add_selection(section, "flow", "uniform", "uniform|darcy",
                   "the pore water's flow: uniform (the Darcy flux darcy_flux everywhere), or "
                   "darcy (the freshwater head h of S_s dh/dt + div q = 0, q = -K_0 (mu_0 / "
@@ -85,7 +90,8 @@ TransportModule::TransportModule(const core::Parameters& prm, const Environment&
       K_d_(prm.real("sph.transport.distribution_coefficient")),
       lambda_(prm.real("sph.transport.decay_rate")),
       rho_f_(prm.real("sph.transport.fluid_density")),
-      c_initial_(prm.real("sph.transport.initial_concentration")) {
+      c_initial_(prm.real("sph.transport.initial_concentration")),
+      plume_c_(prm.real("sph.transport.plume_concentration")) {
   const std::string& file = prm.source_file();
   if (env.dim != 2)
     throw core::InputError(file, "sph.dimension",
@@ -625,6 +631,39 @@ nlohmann::json TransportModule::report() const {
     r["flow solves, factorizations"] = {flow_solves_, factorizations_};
   }
   return r;
+}
+
+std::vector<std::string> TransportModule::summary_columns() const {
+  std::ostringstream cp;
+  cp << plume_c_;
+  const std::string at = " (c >= " + cp.str() + ")";
+  return {"solute in the medium / c_0 [m3/m]", "plume area" + at + " [m2]",
+          "plume x min" + at + " [m]",         "plume x max" + at + " [m]",
+          "plume y min" + at + " [m]",         "plume y max" + at + " [m]"};
+}
+
+void TransportModule::summary_values(const ParticleSet& ps, std::vector<double>& row) const {
+  const std::size_t n = ps.n_active();
+  const std::int32_t* kind = ps.kind();
+  const double* x = ps.data(Field::position);
+  const double* c = ps.data(Field::concentration);
+  const double* m = ps.data(Field::mass);
+  const double* rho = ps.data(Field::density);
+  // Serial sums in particle order: the figures do not depend on the thread count.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double solute = 0, area = 0, lo[2] = {nan, nan}, hi[2] = {nan, nan};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] != Kind::fluid) continue;
+    const double V = m[i] / rho[i];
+    solute += V * n_ * retardation_ * c[i];
+    if (!(c[i] >= plume_c_)) continue;
+    area += V;
+    for (int d = 0; d < 2; ++d) {
+      lo[d] = std::isnan(lo[d]) ? x[2 * i + d] : std::min(lo[d], x[2 * i + d]);
+      hi[d] = std::isnan(hi[d]) ? x[2 * i + d] : std::max(hi[d], x[2 * i + d]);
+    }
+  }
+  row.insert(row.end(), {solute, area, lo[0], hi[0], lo[1], hi[1]});
 }
 
 }  // namespace geohazard::sph

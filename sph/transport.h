@@ -68,6 +68,10 @@ class TransportModule : public Module {
   double porosity() const { return n_; }
   /// R_d = 1 + rho_b K_d / n [-].
   double retardation() const { return retardation_; }
+  /// summary.csv: the solute in the medium, and the plume where c >= C_p
+  /// (sph.transport.plume_concentration): its area and the bounds of its particles in x and z.
+  std::vector<std::string> summary_columns() const override;
+  void summary_values(const ParticleSet& particles, std::vector<double>& row) const override;
   /// Solute in the medium, sum_i V_i n R_d c_i [m3 (2D: m2) x c].
   double solute(const ParticleSet& particles) const;
   /// solute() at t = 0 (after a restart: at the restart, from which balance() counts).
@@ -111,6 +115,7 @@ class TransportModule : public Module {
   Environment env_;
   double n_, alpha_L_, alpha_T_, D_star_, rho_b_, K_d_, lambda_, rho_f_, c_initial_;
   double retardation_;
+  double plume_c_ = 0.5;  ///< C_p of the plume's columns in summary.csv [-]
   std::array<double, 2> q_uniform_{};
   enum class Flow { uniform, darcy };
   Flow flow_ = Flow::uniform;

@@ -1,0 +1,74 @@
+// The field-scale transport scenes: saltwater intrusion into a coastal aquifer and a leachate
+// plume under a dumpsite, run at a coarse spacing, against the closed forms that bound them and
+// the solute balance.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "pipelines/scene.h"
+#include "pipelines/verify/case_runner.h"
+#include "sph/sph_stage.h"
+#include "verify_test_support.h"
+
+using namespace geohazard::pipelines;
+
+namespace {
+/// Index of the summary column whose name starts with prefix.
+std::size_t column(const CaseRun& run, const std::string& prefix) {
+  for (std::size_t k = 0; k < run.summary_columns.size(); ++k)
+    if (run.summary_columns[k].rfind(prefix, 0) == 0) return k;
+  ADD_FAILURE() << "no summary column " << prefix;
+  return 0;
+}
+
+double balance(const CaseRun& run, const std::string& key) {
+  return run.scene->sph_stage()->module(0).report()["solute balance"][key].get<double>();
+}
+}  // namespace
+
+TEST(CoastalAquifer, TheWedgeComesToRestSeawardOfTheSharpInterfaceToe) {
+  const auto options = geohazard::testing_support::verify_options("coastal-aquifer");
+  const CaseRun run = run_case(options, options.scenes_dir + "/coastal-aquifer.prm",
+                               {"sph.dp=4", "sph.end_time=1.89e8"}, "coastal-aquifer-dp4");
+  const auto& last = run.summary.back();
+  const std::size_t toe = column(run, "plume x min"), solute = column(run, "solute");
+  // The sharp-interface toe of a confined aquifer of thickness d fed with q per metre of coast
+  // (Strack 1976): L = K (rho_s / rho_0 - 1) d^2 / (2 q) = 60.2 m from the sea at x = 200 m.
+  // Dispersion mixes the wedge and draws its 0.5 isochlor seaward of it (measured 22 m from
+  // the sea at dp = 4 m, 31 m at dp = 2 m): the toe lies between the sea and 200 - L.
+  const double L = 1e-4 * 0.025 * 20 * 20 / (2 * 4.15e-7 * 20);
+  EXPECT_GT(last[toe], 200 - L);
+  EXPECT_LT(last[toe], 200 - 4);
+  // Steady: over the last two of six years the toe stays on its particle and the solute in
+  // the aquifer within 0.1 %.
+  const auto& earlier = *std::find_if(run.summary.begin(), run.summary.end(),
+                                      [](const auto& r) { return r[0] >= 1.26e8; });
+  EXPECT_EQ(earlier[toe], last[toe]);
+  EXPECT_NEAR(earlier[solute] / last[solute], 1.0, 1e-3);
+  // The solute balance: what came in through the sea face and did not leave is in the aquifer.
+  EXPECT_NEAR(balance(run, "in") - balance(run, "out"), last[solute], 1e-6 * balance(run, "in"));
+}
+
+TEST(LeachatePlume, ThePlumeCarriesTheSeepagesSoluteDownstreamWithThePoreVelocity) {
+  const auto options = geohazard::testing_support::verify_options("leachate-plume");
+  const CaseRun run = run_case(options, options.scenes_dir + "/leachate-plume.prm", {"sph.dp=4"},
+                               "leachate-plume-dp4");
+  const auto& last = run.summary.back();
+  const double t = last[0];
+  // Every kilogram the sources gave (1.6e-7 m2/s for 20 years) is in the aquifer or has left
+  // it, to the round-off of the step sums (measured 1.4e-9).
+  const double given = 25 * 6.4e-9 * t;
+  EXPECT_NEAR(balance(run, "in"), given, 1e-8 * given);
+  EXPECT_NEAR(last[column(run, "solute")] + balance(run, "out"), given, 1e-6 * given);
+  // The plume's 1 % front moves downstream of the footprint's end (x = 100 m) with the pore
+  // velocity v = K i / n = 3.33e-7 m/s, spread by sigma = sqrt(2 alpha_L v t): within three
+  // sigma of 100 m + v t (measured 322 m against 310 m, sigma = 29 m).
+  const double v = 1e-4 * 0.4 / 400 / 0.3, sigma = std::sqrt(2 * 2.0 * v * t);
+  EXPECT_NEAR(last[column(run, "plume x max")], 100 + v * t, 3 * sigma);
+  // Upstream only dispersion carries it against the flow: a few alpha_L behind the
+  // footprint's start (x = 50 m), and never past the aquifer's bottom.
+  EXPECT_GT(last[column(run, "plume x min")], 50 - 5 * 2.0 - 4);
+  EXPECT_GE(last[column(run, "plume y min")], 0.0);
+}
