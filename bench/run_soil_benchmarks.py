@@ -71,6 +71,41 @@ def run(binary, workdir, scene, material, dp, steps, threads, extra=()):
     return row
 
 
+def comparison_arguments(description, default_csv, repeat=2):
+    """The command line of a benchmark that compares a module's rate with water's: the binary,
+    the thread counts, --quick (50 steps, 1 thread, once), the markdown and CSV files, the
+    repeats. Returns the arguments and the thread counts."""
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--binary", default=rb.DEFAULT_BINARY)
+    p.add_argument("--threads", default="1,2", help="comma-separated thread counts")
+    p.add_argument("--quick", action="store_true", help="50 steps, 1 thread, once")
+    p.add_argument("--markdown", default=rb.DEFAULT_MARKDOWN)
+    p.add_argument("--csv", default=default_csv)
+    p.add_argument("--repeat", type=int, default=repeat)
+    args = p.parse_args()
+    threads = [int(t) for t in args.threads.split(",")]
+    if args.quick:
+        threads, args.repeat = [1], 1
+    return args, threads
+
+
+def interleaved(args, threads, steps, prefix, cases):
+    """Runs cases, (label, scene, dp, extra settings) each, for steps steps on each thread
+    count, one after the other, args.repeat times; returns the fastest run of each (rows) and
+    per thread count the tuple (threads, the fastest of each case or None where it failed)."""
+    rows, groups = [], []
+    with tempfile.TemporaryDirectory(prefix=prefix) as work:
+        for T in threads:
+            tries = {label: [] for label, _, _, _ in cases}
+            for _ in range(args.repeat):
+                for label, scene, dp, extra in cases:
+                    tries[label].append(run(args.binary, work, scene, label, dp, steps, T, extra))
+            best = [fastest(tries[label]) for label, _, _, _ in cases]
+            rows += best
+            groups.append((T,) + tuple(b if rb.succeeded(b) else None for b in best))
+    return rows, groups
+
+
 def fastest(tries):
     """The run with the highest rate among those that succeeded (else the first), with the
     number of runs it was chosen from."""

@@ -16,16 +16,14 @@ Examples:
   bench/run_transport_benchmark.py --quick         # 50 steps, 1 thread, once: the harness
 """
 
-import argparse
 import datetime
 import os
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_benchmarks as rb  # noqa: E402  (the runner, CSV columns and formatting)
 from doc_section import write_doc_section  # noqa: E402
-from run_soil_benchmarks import fastest, run, runs_table  # noqa: E402
+from run_soil_benchmarks import comparison_arguments, interleaved, runs_table  # noqa: E402
 
 REPO = rb.REPO
 TRANSPORT_SCENE = os.path.join(REPO, "pipelines", "scenes", "henry.prm")
@@ -74,31 +72,12 @@ def section(rows, args, started, pairs):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--binary", default=rb.DEFAULT_BINARY)
-    p.add_argument("--threads", default="1,2", help="comma-separated thread counts")
-    p.add_argument("--quick", action="store_true", help="50 steps, 1 thread, once")
-    p.add_argument("--markdown", default=rb.DEFAULT_MARKDOWN)
-    p.add_argument("--csv", default=DEFAULT_CSV)
-    p.add_argument("--repeat", type=int, default=2)
-    args = p.parse_args()
-    threads = [int(t) for t in args.threads.split(",")]
-    steps = STEPS
-    if args.quick:
-        threads, steps, args.repeat = [1], 50, 1
+    args, threads = comparison_arguments(__doc__.split("\n")[0], DEFAULT_CSV)
+    steps = 50 if args.quick else STEPS
     started = datetime.datetime.now()
-    rows, pairs = [], []
-    with tempfile.TemporaryDirectory(prefix="geohazard-transport-bench-") as work:
-        for T in threads:
-            tries = {"transport": [], "water": []}
-            for _ in range(args.repeat):
-                tries["transport"].append(run(args.binary, work, TRANSPORT_SCENE, "transport",
-                                              TRANSPORT_DP, steps, T, QUIET))
-                tries["water"].append(run(args.binary, work, WATER_SCENE, "water", WATER_DP, steps,
-                                          T))
-            best = [fastest(tries[k]) for k in ("transport", "water")]
-            rows += best
-            pairs.append((T,) + tuple(b if rb.succeeded(b) else None for b in best))
+    rows, pairs = interleaved(args, threads, steps, "geohazard-transport-bench-",
+                              [("transport", TRANSPORT_SCENE, TRANSPORT_DP, QUIET),
+                               ("water", WATER_SCENE, WATER_DP, ())])
     rb.write_csv(args.csv, rows)
     write_doc_section(args.markdown, BEGIN, END, section(rows, args, started, pairs))
     print("wrote %s and the transport section of %s" % (args.csv, args.markdown))

@@ -16,16 +16,14 @@ Examples:
   bench/run_two_phase_benchmark.py --quick         # 50 steps, 1 thread, once: the harness
 """
 
-import argparse
 import datetime
 import os
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_benchmarks as rb  # noqa: E402  (the runner, CSV columns and formatting)
 from doc_section import write_doc_section  # noqa: E402
-from run_soil_benchmarks import fastest, run, runs_table  # noqa: E402
+from run_soil_benchmarks import comparison_arguments, interleaved, runs_table  # noqa: E402
 
 REPO = rb.REPO
 SOIL_SCENE = os.path.join(REPO, "pipelines", "scenes", "terzaghi.prm")
@@ -79,33 +77,13 @@ def section(rows, args, started, triples):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--binary", default=rb.DEFAULT_BINARY)
-    p.add_argument("--threads", default="1,2", help="comma-separated thread counts")
-    p.add_argument("--quick", action="store_true", help="50 steps, 1 thread, once")
-    p.add_argument("--markdown", default=rb.DEFAULT_MARKDOWN)
-    p.add_argument("--csv", default=DEFAULT_CSV)
-    p.add_argument("--repeat", type=int, default=2)
-    args = p.parse_args()
-    threads = [int(t) for t in args.threads.split(",")]
-    steps = STEPS
-    if args.quick:
-        threads, steps, args.repeat = [1], 50, 1
+    args, threads = comparison_arguments(__doc__.split("\n")[0], DEFAULT_CSV)
+    steps = 50 if args.quick else STEPS
     started = datetime.datetime.now()
-    rows, triples = [], []
-    with tempfile.TemporaryDirectory(prefix="geohazard-two-phase-bench-") as work:
-        for T in threads:
-            tries = {"two-phase": [], "dry soil": [], "water": []}
-            for _ in range(args.repeat):
-                tries["two-phase"].append(run(args.binary, work, SOIL_SCENE, "two-phase", SOIL_DP,
-                                              steps, T, TWO_PHASE))
-                tries["dry soil"].append(run(args.binary, work, SOIL_SCENE, "dry soil", SOIL_DP,
-                                             steps, T, DRY))
-                tries["water"].append(run(args.binary, work, WATER_SCENE, "water", WATER_DP, steps,
-                                          T))
-            best = [fastest(tries[k]) for k in ("two-phase", "dry soil", "water")]
-            rows += best
-            triples.append((T,) + tuple(b if rb.succeeded(b) else None for b in best))
+    rows, triples = interleaved(args, threads, steps, "geohazard-two-phase-bench-",
+                                [("two-phase", SOIL_SCENE, SOIL_DP, TWO_PHASE),
+                                 ("dry soil", SOIL_SCENE, SOIL_DP, DRY),
+                                 ("water", WATER_SCENE, WATER_DP, ())])
     rb.write_csv(args.csv, rows)
     write_doc_section(args.markdown, BEGIN, END, section(rows, args, started, triples))
     print("wrote %s and the two-phase section of %s" % (args.csv, args.markdown))
