@@ -730,7 +730,8 @@ std::size_t SoilModule::bytes() const {
          flow_offset_.capacity() * sizeof(std::size_t) +
          (pair_record_.capacity() + volume_.capacity() + surcharge_acc_.capacity() +
           pore_rate_.capacity() + wall_phi_.capacity() + flow_coef_.capacity() +
-          flow_diag_.capacity() + flow_const_.capacity()) *
+          flow_diag_.capacity() + flow_const_.capacity() + wall_friction_.capacity() +
+          wall_share_.capacity()) *
              sizeof(double);
 }
 

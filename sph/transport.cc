@@ -583,8 +583,8 @@ std::size_t TransportModule::bytes() const {
               c0_.size() + c1_.size() + rate_.size() + gradient_.size() + cD_.size() + cA_.size()) +
          sizeof(std::uint32_t) *
              (first_.size() + other_.size() + image_first_.size() + image_other_.size()) +
-         sizeof(double) * (conduct_.size() + carry_.size() + volume_.size() + head_.size() +
-                           source_.size() + source_c_.size()) +
+         sizeof(double) * (conduct_.size() + carry_.size() + isotropic_.size() + volume_.size() +
+                           head_.size() + source_.size() + source_c_.size()) +
          sizeof(std::int32_t) * (wall_box_.size() + head_box_.size());
 }
 
