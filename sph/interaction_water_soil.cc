@@ -10,7 +10,7 @@
 
 namespace geohazard::sph {
 
-WaterSoilInteraction::WaterSoilInteraction(const WaterModule& water, const SoilModule& soil,
+WaterSoilInteraction::WaterSoilInteraction(const WaterModule& water, SoilModule& soil,
                                            const Environment& env)
     : water_(water), soil_(soil), env_(env) {}
 
@@ -64,6 +64,12 @@ void WaterSoilInteraction::initialize(ParticleSet& water, ParticleSet& soil) {
 
 void WaterSoilInteraction::configuration_rates(ParticleSet& water, ParticleSet& soil,
                                                const CrossLists& lists) {
+  // A consolidating soil drains under the water at the water's pressure: its pore flow, in the
+  // soil's update_configuration that follows, reads it at this step's positions.
+  if (soil_.takes_free_water())
+    with_kernel(env_, [&](const auto& k) {
+      extrapolate(water, soil, lists.ba, k, soil_.free_water_pressure(), &soil_.under_free_water());
+    });
   // The soil as a moving boundary in the water's continuity: rho_i V_j v_ij . grad_i W_ij.
   with_kernel(env_, [&](const auto& kernel) {
     constexpr int D = std::decay_t<decltype(kernel)>::dimension;
@@ -98,11 +104,15 @@ void WaterSoilInteraction::configuration_rates(ParticleSet& water, ParticleSet& 
 
 template <class K>
 void WaterSoilInteraction::extrapolate(const ParticleSet& water, const ParticleSet& soil,
-                                       const NeighbourList& ba, const K& kernel) {
+                                       const NeighbourList& ba, const K& kernel,
+                                       std::vector<double>& p_out,
+                                       std::vector<unsigned char>* has) const {
   constexpr int D = K::dimension;
   const std::size_t n = soil.n_active();
-  p_.assign(n, 0.0);
-  rho_.assign(n, water_.rest_density());
+  p_out.assign(n, 0.0);
+  if (has) has->assign(n, 0);
+  double* pj = p_out.data();
+  unsigned char* on = has ? has->data() : nullptr;
   const double* xs = soil.data(Field::position);
   const double* x = water.data(Field::position);
   const double* p = water.data(Field::pressure);
@@ -130,15 +140,19 @@ void WaterSoilInteraction::extrapolate(const ParticleSet& water, const ParticleS
       sum_p += (p[i] + rho[i] * gx) * w;
     }
     if (sum_w > 0) {
-      p_[j] = sum_p / sum_w;
-      rho_[j] = water_.density(p_[j]);
+      pj[j] = sum_p / sum_w;
+      if (on) on[j] = 1;
     }
   }
 }
 
 void WaterSoilInteraction::prepare(const ParticleSet& water, const ParticleSet& soil,
                                    const CrossLists& lists) {
-  with_kernel(env_, [&](const auto& k) { extrapolate(water, soil, lists.ba, k); });
+  with_kernel(env_, [&](const auto& k) { extrapolate(water, soil, lists.ba, k, p_, &has_); });
+  const std::size_t n = p_.size();
+  rho_.assign(n, water_.rest_density());
+  for (std::size_t j = 0; j < n; ++j)
+    if (has_[j]) rho_[j] = water_.density(p_[j]);
 }
 
 template <class K>
@@ -223,11 +237,17 @@ double WaterSoilInteraction::stable_time_step() const {
 }
 
 nlohmann::json WaterSoilInteraction::report() const {
-  return {{"water", "sees the soil as a moving boundary (pressure extrapolated as at the walls, "
-                    "Adami et al. 2012), with the water module's pair terms"},
-          {"soil", "carries the opposite pair forces: the water pressure as a traction on its "
-                   "surface (impermeable, total stress)"},
-          {"initial state", "the water above each soil column adds to its K0 stress"}};
+  return {{"water",
+           "sees the soil as a moving boundary (pressure extrapolated as at the walls, "
+           "Adami et al. 2012), with the water module's pair terms"},
+          {"soil",
+           "carries the opposite pair forces: the water pressure as a traction on its "
+           "surface (impermeable, total stress)"},
+          {"initial state", "the water above each soil column adds to its K0 stress"},
+          {"pore flow", soil_.takes_free_water()
+                            ? "the consolidating soil's drained surface under the water takes "
+                              "the water's pressure there as its pore pressure"
+                            : "none (the soil has no drained pore flow)"}};
 }
 
 }  // namespace geohazard::sph

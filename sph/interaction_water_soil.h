@@ -26,7 +26,7 @@ class SoilModule;
 
 class WaterSoilInteraction : public Interaction {
  public:
-  WaterSoilInteraction(const WaterModule& water, const SoilModule& soil, const Environment& env);
+  WaterSoilInteraction(const WaterModule& water, SoilModule& soil, const Environment& env);
 
   const char* name() const override { return "water:soil"; }
   void initialize(ParticleSet& water, ParticleSet& soil) override;
@@ -37,16 +37,21 @@ class WaterSoilInteraction : public Interaction {
   nlohmann::json report() const override;
 
  private:
+  /// The water pressure p_j at each soil particle j with water neighbours, continued from them
+  /// hydrostatically (into p, 0 elsewhere), and 1 in has where it has them.
   template <class K>
   void extrapolate(const ParticleSet& water, const ParticleSet& soil, const NeighbourList& ba,
-                   const K& kernel);
+                   const K& kernel, std::vector<double>& p, std::vector<unsigned char>* has) const;
   template <class K>
   void forces(ParticleSet& water, ParticleSet& soil, const CrossLists& lists, const K& kernel);
 
   const WaterModule& water_;
-  const SoilModule& soil_;
+  /// The soil module takes the water pressure at its surface for its pore flow
+  /// (SoilModule::free_water_pressure).
+  SoilModule& soil_;
   Environment env_;
   std::vector<double> p_, rho_;  ///< water pressure [Pa] and density [kg/m3] at each soil particle
+  std::vector<unsigned char> has_;  ///< 1 where the soil particle has water neighbours
   double mu_max_ = 0;            ///< max |mu_ij| of the last interaction [m/s]
 };
 

@@ -727,11 +727,11 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
 
 std::size_t SoilModule::bytes() const {
   return has_artificial_stress_.capacity() + has_image_.capacity() + wall_inside_.capacity() +
-         flow_offset_.capacity() * sizeof(std::size_t) +
+         free_water_on_.capacity() + flow_offset_.capacity() * sizeof(std::size_t) +
          (pair_record_.capacity() + volume_.capacity() + surcharge_acc_.capacity() +
           pore_rate_.capacity() + wall_phi_.capacity() + flow_coef_.capacity() +
           flow_diag_.capacity() + flow_const_.capacity() + wall_friction_.capacity() +
-          wall_share_.capacity()) *
+          wall_share_.capacity() + free_water_p_.capacity()) *
              sizeof(double);
 }
 

@@ -115,6 +115,17 @@ class SoilModule : public Module {
   /// The u at which water_content(m, u) = theta [Pa], by Newton's method from guess inside a
   /// bracket kept by bisection (theta is strictly increasing in u).
   double pore_pressure_at(const SoilMaterial& m, double theta, double guess) const;
+  /// Free water over a consolidating soil with a drained surface: the pore flow takes, at each
+  /// drained surface particle with water neighbours, the water body's pressure at the surface
+  /// as its u_s (in place of sph.soil.surface_pore_pressure), so that a pond or a reservoir
+  /// drains the soil under it at its own, varying, pressure.
+  bool takes_free_water() const { return pore_ == PorePressure::consolidating && drained_surface_; }
+  /// Per soil particle (index order of the step) the water pressure continued hydrostatically
+  /// from its water neighbours to its position, p(x_i) [Pa], and 1 where it has water
+  /// neighbours; the water:soil interaction fills them in its configuration_rates, before the
+  /// soil's update_configuration.
+  std::vector<double>& free_water_pressure() { return free_water_p_; }
+  std::vector<unsigned char>& under_free_water() { return free_water_on_; }
 
  private:
   template <class K>
@@ -223,6 +234,9 @@ class SoilModule : public Module {
   /// sph.soil.surface_pressure: a uniform load q on the body's free surface [Pa].
   double surface_pressure_ = 0;
   double surface_pore_pressure_ = 0;  ///< u_s the drained surface holds [Pa]
+  std::vector<double> free_water_p_;  ///< free_water_pressure() [Pa]
+  std::vector<unsigned char> free_water_on_;  ///< under_free_water()
+  long free_water_surface_ = 0;        ///< drained surface particles under free water, last step
   std::vector<double> surcharge_acc_;  ///< its acceleration per particle [m/s2]
   std::vector<double> pore_rate_;      ///< du/dt of the flow per particle [Pa/s]
   std::vector<double> wall_phi_;  ///< phi = u - rho_w g . x of each wall particle's image [Pa]

@@ -194,6 +194,12 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
   const double* gravity = env_.gravity.data();
   const bool drained = drained_surface_;
   const double u_surface = surface_pore_pressure_;
+  // Free water over the soil (the water:soil interaction): its pressure p(x_i) at the
+  // particle, continued hydrostatically, gives u_s at the surface above it.
+  const bool free_water = free_water_on_.size() >= n && free_water_p_.size() >= n;
+  const unsigned char* wet = free_water ? free_water_on_.data() : nullptr;
+  const double* p_water = free_water ? free_water_p_.data() : nullptr;
+  long under_water = 0;
   const double inv_interior = 1.0 / drained_interior_;
   const double least_depth = smallest_depth * env_.dp;
   const double own_mirror2 = 0.25 * env_.dp * env_.dp;
@@ -278,10 +284,11 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     surface_diag_.assign(n, 0.0);
     surface_const_.assign(n, 0.0);
   }
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : a_max) reduction(+ : under_water)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
     const bool unsaturated_i = unsaturated && table[material[i]].unsaturated;
+    const bool wet_i = wet && wet[i];
     const double k_i = unsaturated ? saturated_k(i) * kr[i] : conductivity(i);
     double gxi = 0;
     for (int d = 0; d < D; ++d) gxi += gravity[d] * x[D * i + d];
@@ -394,7 +401,8 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     // take in).
     // A particle at a surface by either share is closed to the air (a soil pressed against a
     // wall may pass the drained share's test alone; it must not drain in there with u < u_s).
-    const bool air_above = (share < surface_share || share_drained < surface_share) &&
+    // Under free water the surface meets water, not air.
+    const bool air_above = !wet_i && (share < surface_share || share_drained < surface_share) &&
                            u[i] < u_surface && (unsaturated_i || rain > 0);
     if (air_above) {
       if (rain > 0 && share < surface_share) {
@@ -430,9 +438,21 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
       s1 = std::sqrt(s1);
       if (anisotropic) s1 = s1 > 0 ? s1a / s1 : 0.0;
       // 2 k_i (-(u_i - u_s) |S1| / d + rho_w g . S1)
+      double u_s = u_surface;
+      if (wet_i) {
+        // The water's pressure at the surface point, depth d above the particle along the
+        // normal S1 / |S1|: p(x_i) less rho_w |g . S1| d / |S1|.
+        double s1_norm = 0, gn = 0;
+        for (int d = 0; d < D; ++d) s1_norm += S1[d] * S1[d];
+        s1_norm = std::sqrt(s1_norm);
+        for (int d = 0; d < D; ++d) gn += gravity[d] * S1[d];
+        u_s = p_water[i] - (s1_norm > 0 ? rho_w * std::abs(gn) / s1_norm * depth : 0.0);
+        u_s = std::max(u_s, 0.0);
+        ++under_water;
+      }
       double surface_diag = -coefficient * 2.0 * k_i * s1 / depth;
       double surface_constant = coefficient * 2.0 * k_i * rho_w * gs;
-      if (u_surface != 0) surface_constant += coefficient * 2.0 * k_i * u_surface * s1 / depth;
+      if (u_s != 0) surface_constant += coefficient * 2.0 * k_i * u_s * s1 / depth;
       diag += surface_diag;
       constant += surface_constant;
       surface_diag_[i] = surface_diag;
@@ -443,6 +463,7 @@ double SoilModule::prepare_pore_flow(const ParticleSet& ps, const NeighbourList&
     flow_const_[i] = constant;
     a_max = std::max(a_max, -diag);
   }
+  free_water_surface_ = under_water;
   flow_boundary_.clear();
   for (std::size_t i = 0; i < boundary.size(); ++i)
     if (boundary[i]) flow_boundary_.push_back(static_cast<std::uint32_t>(i));

@@ -164,6 +164,9 @@ nlohmann::json SoilModule::report() const {
     if (drained_surface_) {
       out[std::string("water out through the drained surface") + volume] = surface_out_;
       out[std::string("discharge through the drained surface") + rate] = surface_discharge_;
+      if (!free_water_on_.empty())
+        out["drained surface particles under free water, at its pressure (last step)"] =
+            free_water_surface_;
     }
     out["flow sub-steps per step, mean"] =
         flow_steps_ > 0 ? double(flow_substeps_) / double(flow_steps_) : 0.0;

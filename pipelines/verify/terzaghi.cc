@@ -33,6 +33,9 @@ constexpr double saturated_column_time = 0.5;
 /// T_v of the end of the pond column: the excess left from u0 decays as exp(-pi^2 T_v / 4),
 /// 6e-4 of (u_s - u0) by then.
 constexpr double pond_column_tv = 3.0;
+/// The free water over the column stays hydrostatic within 2 % of its pressure on the soil (the
+/// water-on-soil case's bound) below its top two layers.
+constexpr double free_water_target = 0.02;
 }  // namespace
 
 double terzaghi_excess(double zeta, double tv) {
@@ -64,44 +67,64 @@ namespace {
 struct Column {
   double dp = 0, H = 0, top = 0, g = 0, rho = 0, rho_w = 0, M = 0, k0 = 0, k_f = 0, k = 0;
   double gamma_w = 0, c_v = 0, q = 0, u0 = 0;
+  double x0 = 0, width = 0;  ///< the column block's left side and width [m]
   std::string scene_file, file;
 };
 
-Column write_column(const VerifyOptions& options, int level, const std::string& name, bool loaded) {
+/// The scene's soil at level k (dp = 0.04 m / 2^k): its material, the column block's height
+/// and top, and the scene's load q (surface_pressure) into c.q.
+Column scene_column(const VerifyOptions& options, int level) {
   Column c;
   c.dp = 0.04 / std::pow(2.0, level);
   c.scene_file = options.scenes_dir + "/terzaghi.prm";
-  std::vector<double> block;
   double E = 0, nu = 0;
-  {
-    Scene s(c.scene_file, {setting("sph.dp", c.dp)});
-    const auto& prm = s.parameters();
-    block = prm.tuples("geometry.fluid").front();
-    c.g = prm.real("sph.gravity");
-    c.rho = prm.real("sph.soil.density");
-    c.rho_w = prm.real("sph.soil.pore_fluid_density");
-    E = prm.real("sph.soil.youngs_modulus");
-    nu = prm.real("sph.soil.poisson_ratio");
-    c.k_f = prm.real("sph.soil.pore_fluid_bulk_modulus");
-    c.k = prm.real("sph.soil.hydraulic_conductivity");
-    c.q = loaded ? prm.real("sph.soil.surface_pressure") : 0.0;
-  }
+  Scene s(c.scene_file, {setting("sph.dp", c.dp)});
+  const auto& prm = s.parameters();
+  const std::vector<double> block = prm.tuples("geometry.fluid").front();
+  c.g = prm.real("sph.gravity");
+  c.rho = prm.real("sph.soil.density");
+  c.rho_w = prm.real("sph.soil.pore_fluid_density");
+  E = prm.real("sph.soil.youngs_modulus");
+  nu = prm.real("sph.soil.poisson_ratio");
+  c.k_f = prm.real("sph.soil.pore_fluid_bulk_modulus");
+  c.k = prm.real("sph.soil.hydraulic_conductivity");
+  c.q = prm.real("sph.soil.surface_pressure");
   c.H = block[3] - block[1];
   c.top = block[3];
+  c.x0 = block[0];
+  c.width = block[2] - block[0];
   c.M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));  // oedometric modulus
   c.k0 = nu / (1 - nu);
   c.gamma_w = c.rho_w * c.g;
   c.c_v = c.k / (c.gamma_w * (1 / c.M + 1 / c.k_f));
+  return c;
+}
+
+/// The settings of a water body over the soil: the water module's numerics of the
+/// water-on-soil case, with its pressure among the visual fields.
+std::vector<std::string> free_water_settings() {
+  return {"sph.modules=soil, water",
+          "sph.water.sound_speed_factor=20",
+          "sph.water.alpha_pi=0.02",
+          "sph.water.delta=0.1",
+          "sph.water.wall_slip=free_slip",
+          "output.fields=velocity, stress, pore_pressure, pressure, id"};
+}
+
+Column write_column(const VerifyOptions& options, int level, const std::string& name, bool loaded,
+                    double load = -1) {
+  Column c = scene_column(options, level);
+  c.q = !loaded ? 0.0 : load >= 0 ? load : c.q;
   c.u0 = c.q * c.k_f / (c.M + c.k_f);
   const double d_sigma = c.q - c.u0;  // the skeleton's share of the undrained load [Pa]
   c.file = options.output_dir + "/runs/" + name + "-column.h5";
   std::filesystem::create_directories(options.output_dir + "/runs");
   std::vector<double> x, stress, u;
-  const long nx = std::lround((block[2] - block[0]) / c.dp), nz = std::lround(c.H / c.dp);
+  const long nx = std::lround(c.width / c.dp), nz = std::lround(c.H / c.dp);
   for (long j = 0; j < nz; ++j)
     for (long i = 0; i < nx; ++i) {
-      const double y = block[1] + (j + 0.5) * c.dp, depth = c.top - y;
-      x.push_back(block[0] + (i + 0.5) * c.dp);
+      const double y = c.top - c.H + (j + 0.5) * c.dp, depth = c.top - y;
+      x.push_back(c.x0 + (i + 0.5) * c.dp);
       x.push_back(y);
       const double sv = -((c.rho - c.rho_w) * c.g * depth + d_sigma);
       for (double v : {c.k0 * sv, sv, c.k0 * sv, 0.0, 0.0, 0.0}) stress.push_back(v);
@@ -268,6 +291,210 @@ PondColumnLevel run_pond_column_level(const VerifyOptions& options, int level) {
   out.result.passed = out.pond_error <= saturated_pore_target &&
                       out.stress_error <= saturated_stress_target;
   return out;
+}
+
+FreeWaterColumnLevel run_free_water_column_level(const VerifyOptions& options, int level) {
+  const std::string name = "free-water-column-level" + std::to_string(level);
+  // The pond as water particles: a block of whole rows over the column, as near the scene's
+  // load q as the spacing allows; its weight is the load.
+  const Column scene = scene_column(options, level);
+  const double dp = scene.dp, g = scene.g, rho_w = scene.rho_w, top = scene.top;
+  const double h_w = std::max(1.0, std::round(scene.q / (rho_w * g * dp))) * dp;
+  const double q = rho_w * g * h_w;
+  const Column col = write_column(options, level, name, true, q);
+  auto overrides = column_overrides(col, pond_column_tv * col.H * col.H / col.c_v);
+  for (const std::string& o :
+       {std::string("sph.soil.surface_pressure=0"),
+        "geometry.tank=" + std::to_string(col.x0) + ", 0, " + std::to_string(col.x0 + col.width) +
+            ", " + std::to_string(top + h_w + 10 * dp),
+        "geometry.fluid=" + std::to_string(col.x0) + ", " + std::to_string(top) + ", " +
+            std::to_string(col.x0 + col.width) + ", " + std::to_string(top + h_w),
+        std::string("geometry.fluid_materials=water")})
+    overrides.push_back(o);
+  for (const std::string& o : free_water_settings()) overrides.push_back(o);
+  const CaseRun run = run_case(options, col.scene_file, overrides, name);
+  const sph::ParticleSet& soil = run.scene->sph_stage()->particles(0);
+  FreeWaterColumnLevel out;
+  out.u0 = col.u0;
+  out.u_s = q;
+  out.h_w = h_w;
+  // The water at rest: p = rho_w g (top + h_w - y) below its top two layers; its pressure on
+  // the soil p_b, the bottom row's mean continued hydrostatically to the soil's top.
+  const sph::ParticleSet& water = run.scene->sph_stage()->particles(1);
+  const double* xw = water.data(sph::Field::position);
+  const double* pw = water.data(sph::Field::pressure);
+  double bottom_sum = 0, bottom_count = 0;
+  for (std::size_t i = 0; i < water.n_active(); ++i) {
+    if (water.kind()[i] != sph::Kind::fluid) continue;
+    const double depth = top + h_w - xw[2 * i + 1];
+    if (depth > h_w - dp) {
+      bottom_sum += pw[i] + rho_w * g * (xw[2 * i + 1] - top);
+      bottom_count += 1;
+    }
+    if (depth >= 2 * dp)
+      out.water_error = std::max(out.water_error, std::abs(pw[i] - rho_w * g * depth) / q);
+  }
+  out.p_bottom = bottom_count > 0 ? bottom_sum / bottom_count : 0.0;
+  // The soil: u against the water's pressure p_b and against its weight q; sigma'_v against
+  // the buoyant weight -gamma' z, relative to the total vertical stress q + gamma_sat z (the
+  // error is one of the total stress, a difference of two stresses of the size of q, as in the
+  // water-on-soil case) and, as in the pond column, to gamma_sat z alone.
+  const double* x = soil.data(sph::Field::position);
+  const double* st = soil.data(sph::Field::stress);
+  const double* u = soil.data(sph::Field::pore_pressure);
+  for (std::size_t i = 0; i < soil.n_active(); ++i) {
+    if (soil.kind()[i] != sph::Kind::fluid) continue;
+    const double depth = top - x[2 * i + 1];
+    const double excess = u[i] - col.gamma_w * depth;
+    out.pond_error = std::max(out.pond_error, std::abs(excess - q) / q);
+    out.own_pond_error =
+        std::max(out.own_pond_error, std::abs(excess - out.p_bottom) / out.p_bottom);
+    if (depth < 3 * dp) continue;
+    const double miss = std::abs(st[6 * i + 1] + u[i] + (col.rho - col.rho_w) * col.g * depth);
+    out.stress_error = std::max(out.stress_error, miss / (q + col.rho * col.g * depth));
+    out.plain_stress_error = std::max(out.plain_stress_error, miss / (col.rho * col.g * depth));
+  }
+  const nlohmann::json report = run.scene->sph_stage()->module(0).report();
+  out.wet_surface =
+      report.value("drained surface particles under free water, at its pressure (last step)", 0L);
+  out.result = level_result(run, level, dp);
+  out.result.error = std::max({out.own_pond_error, out.stress_error, out.water_error});
+  out.result.passed =
+      out.own_pond_error <= saturated_pore_target && out.pond_error <= free_water_target &&
+      out.stress_error <= saturated_stress_target && out.water_error <= free_water_target;
+  return out;
+}
+
+int verify_free_water_column(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = false;
+  for (int k = 0; k < options.levels; ++k) {
+    const FreeWaterColumnLevel l = run_free_water_column_level(options, k);
+    passed = l.result.passed;
+    rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                    l.result.wall_seconds, l.result.error, l.own_pond_error, l.pond_error,
+                    l.stress_error, l.plain_stress_error, l.water_error, l.u0, l.u_s, l.p_bottom,
+                    l.h_w, double(l.wet_surface), l.result.passed ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  free-water-column level " << k << ": dp = " << l.result.dp << " m, "
+      << l.result.particles << " particles, " << l.result.steps << " steps, "
+      << l.result.wall_seconds << " s; " << l.h_w << " m of water (weight " << l.u_s
+      << " Pa, pressure on the soil " << l.p_bottom << " Pa); the excess pore pressure from "
+      << l.u0 << " Pa to the water's pressure within " << 100 * l.own_pond_error
+      << " % at every depth (to its weight within " << 100 * l.pond_error << " %), sigma'_v within "
+      << 100 * l.stress_error << " % of the total vertical stress below the top three layers ("
+      << 100 * l.plain_stress_error << " % of gamma_sat z), the water hydrostatic within "
+      << 100 * l.water_error << " % of its weight; " << l.wet_surface
+      << " surface particles drained at the water's "
+      << "pressure";
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/free-water-column.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "error (the largest)",
+               "max |u - gamma_w z - p_b| / p_b (p_b the water's pressure on the soil)",
+               "max |u - gamma_w z - q| / q (q = rho_w g h_w, the water's weight)",
+               "max |sigma'_v + gamma' z| / (q + gamma_sat z) (z >= 3 dp)",
+               "max |sigma'_v + gamma' z| / (gamma_sat z) (z >= 3 dp)",
+               "max |p - rho_w g d| / q (water, d >= 2 dp)", "u0 [Pa]", "q [Pa]", "p_b [Pa]",
+               "h_w [m]", "surface particles under water", "passed"},
+              rows);
+  return passed ? 0 : 1;
+}
+
+SubmergedSlopeLevel run_submerged_slope_level(const VerifyOptions& options, int level) {
+  const std::string name = "submerged-slope-level" + std::to_string(level);
+  // A consolidating soil 1 m long whose surface falls from 0.6 m to 0.3 m, under still water
+  // to z_w = 1 m, between impermeable free-slip walls: the water's depth over the surface, and
+  // with it the pressure the drained surface takes, varies from 0.4 to 0.7 m of head. The soil
+  // starts from the K0 state of its buoyant weight with the hydrostatic u = gamma_w (z_w - y)
+  // (written as a particle file); the K0 state of a slope is not in equilibrium, so the soil
+  // deforms and the excess it makes drains. Settled: u = gamma_w (z_w - y) everywhere (one
+  // head z_w through the soil and the water).
+  const Column c = scene_column(options, level);
+  const double dp = c.dp, g = c.g, rho = c.rho, rho_w = c.rho_w, k0 = c.k0, gamma_w = c.gamma_w;
+  const double L = 1.0, y_left = 0.6, y_right = 0.3, z_w = 1.0;
+  const std::string& scene_file = c.scene_file;
+  auto surface = [&](double x) { return y_left + (y_right - y_left) * x / L; };
+  const std::string file = options.output_dir + "/runs/" + name + "-slope.h5";
+  std::filesystem::create_directories(options.output_dir + "/runs");
+  std::vector<double> x, stress, u;
+  const long nx = std::lround(L / dp), ny = std::lround(y_left / dp);
+  for (long i = 0; i < nx; ++i)
+    for (long j = 0; j < ny; ++j) {
+      const double xi = (i + 0.5) * dp, yj = (j + 0.5) * dp;
+      if (yj >= surface(xi) - 1e-9) continue;  // the water polygon holds the points above
+      x.push_back(xi);
+      x.push_back(yj);
+      const double sv = -(rho - rho_w) * g * (surface(xi) - yj);
+      for (double v : {k0 * sv, sv, k0 * sv, 0.0, 0.0, 0.0}) stress.push_back(v);
+      u.push_back(gamma_w * (z_w - yj));
+    }
+  {
+    core::Hdf5Writer w(file);
+    w.write("position", x);
+    w.write("stress", stress);
+    w.write("pore_pressure", u);
+    w.close();
+  }
+  // Three times the drainage time of the deepest column.
+  const double end = 3.0 * y_left * y_left / c.c_v;
+  std::ostringstream water;
+  water << "geometry.fluid_polygons=0, " << y_left << ", " << L << ", " << y_right << ", " << L
+        << ", " << z_w << ", 0, " << z_w << ", 0, " << y_left;
+  std::vector<std::string> overrides = {
+      setting("sph.dp", dp),
+      "geometry.fluid=",
+      "geometry.particle_file=" + file,
+      "sph.soil.initial_stress=file",
+      "sph.soil.surface_pressure=0",
+      setting("sph.end_time", end),
+      "geometry.tank=0, 0, " + std::to_string(L) + ", " + std::to_string(z_w + 10 * dp),
+      water.str(),
+      "geometry.polygon_materials=water"};
+  for (const std::string& o : free_water_settings()) overrides.push_back(o);
+  const CaseRun run = run_case(options, scene_file, overrides, name);
+  const sph::ParticleSet& soil = run.scene->sph_stage()->particles(0);
+  const double* xs = soil.data(sph::Field::position);
+  const double* us = soil.data(sph::Field::pore_pressure);
+  SubmergedSlopeLevel out;
+  for (std::size_t i = 0; i < soil.n_active(); ++i) {
+    if (soil.kind()[i] != sph::Kind::fluid) continue;
+    const double head = us[i] / gamma_w + xs[2 * i + 1];
+    out.head_error = std::max(out.head_error, std::abs(head - z_w) / z_w);
+  }
+  const nlohmann::json report = run.scene->sph_stage()->module(0).report();
+  out.wet_surface =
+      report.value("drained surface particles under free water, at its pressure (last step)", 0L);
+  out.end_time = end;
+  out.result = level_result(run, level, dp);
+  out.result.error = out.head_error;
+  out.result.passed = out.head_error <= saturated_pore_target;
+  return out;
+}
+
+int verify_submerged_slope(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  bool passed = false;
+  for (int k = 0; k < options.levels; ++k) {
+    const SubmergedSlopeLevel l = run_submerged_slope_level(options, k);
+    passed = l.result.passed;
+    rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                    l.result.wall_seconds, l.head_error, double(l.wet_surface),
+                    l.result.passed ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  submerged-slope level " << k << ": dp = " << l.result.dp << " m, " << l.result.particles
+      << " particles, " << l.result.steps << " steps, " << l.result.wall_seconds
+      << " s to t = " << l.end_time << " s; the head u / gamma_w + y "
+      << "within " << 100 * l.head_error << " % of the water's level z_w at every soil "
+      << "particle; " << l.wet_surface << " surface particles drained at the water's pressure";
+    core::Log::info(m.str());
+  }
+  write_table(
+      options.output_dir + "/submerged-slope.csv",
+      {"level", "dp [m]", "particles", "steps", "wall [s]",
+       "error: max |u / gamma_w + y - z_w| / z_w", "surface particles under water", "passed"},
+      rows);
+  return passed ? 0 : 1;
 }
 
 int verify_pond_column(const VerifyOptions& options) {

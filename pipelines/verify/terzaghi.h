@@ -67,4 +67,40 @@ struct PondColumnLevel {
 /// Runs level k (dp = 0.04 m / 2^k).
 PondColumnLevel run_pond_column_level(const VerifyOptions& options, int level);
 
+/// The pond column with the pond as a water body: whole rows of water particles of depth h_w
+/// over the column (as near the scene's q as dp allows), whose weight is the load and whose
+/// pressure the drained top takes (the water:soil interaction), in place of
+/// sph.soil.surface_pressure and surface_pore_pressure. The same closed form with
+/// u_s = rho_w g h_w, and the water at rest.
+struct FreeWaterColumnLevel {
+  LevelResult result;         ///< error: the largest of own_pond_error, stress_error, water_error
+  double own_pond_error = 0;  ///< max |u - gamma_w z - p_b| / p_b, every soil particle [-]
+  double pond_error = 0;      ///< max |u - gamma_w z - q| / q, every soil particle [-]
+  /// max |sigma'_v + gamma' z| / (q + gamma_sat z), z >= 3 dp [-]
+  double stress_error = 0;
+  double plain_stress_error = 0;  ///< the same / (gamma_sat z) [-]
+  double water_error = 0;         ///< max |p - rho_w g d| / q, water below its top two layers [-]
+  double u0 = 0;                  ///< the undrained excess at t = 0+ [Pa]
+  double u_s = 0;                 ///< the water's weight on the soil, q = rho_w g h_w [Pa]
+  double p_bottom = 0;            ///< the water's pressure on the soil p_b (its bottom row) [Pa]
+  double h_w = 0;                 ///< the water's depth [m]
+  long wet_surface = 0;           ///< drained surface particles under the water, at the end
+};
+
+/// Runs level k (dp = 0.04 m / 2^k).
+FreeWaterColumnLevel run_free_water_column_level(const VerifyOptions& options, int level);
+
+/// A consolidating soil with a sloping surface (0.6 to 0.3 m over 1 m) under still water to
+/// z_w = 1 m: the drained surface takes the water's pressure, which varies along it, and the
+/// settled pore pressure is hydrostatic from z_w everywhere in the soil.
+struct SubmergedSlopeLevel {
+  LevelResult result;     ///< error: head_error
+  double head_error = 0;  ///< max |u / gamma_w + y - z_w| / z_w over the soil at the end [-]
+  long wet_surface = 0;   ///< drained surface particles under the water, at the end
+  double end_time = 0;    ///< [s]
+};
+
+/// Runs level k (dp = 0.04 m / 2^k).
+SubmergedSlopeLevel run_submerged_slope_level(const VerifyOptions& options, int level);
+
 }  // namespace geohazard::pipelines

@@ -32,6 +32,8 @@ int verify_fem_gardner(const VerifyOptions& options);
 int verify_terzaghi(const VerifyOptions& options);
 int verify_saturated_column(const VerifyOptions& options);
 int verify_pond_column(const VerifyOptions& options);
+int verify_free_water_column(const VerifyOptions& options);
+int verify_submerged_slope(const VerifyOptions& options);
 int verify_rainfall_column(const VerifyOptions& options);
 int verify_charny_sph(const VerifyOptions& options);
 int verify_ogata_banks(const VerifyOptions& options);
@@ -122,6 +124,15 @@ const std::vector<VerificationCase>& verification_cases() {
        "(its drained top at the pond's pressure): u rises to the pond's hydrostatic pressure "
        "and sigma'_v returns to gamma' z",
        verify_pond_column},
+      {"free-water-column",
+       "two-phase soil under free water: the loaded column with the pond as a water body, "
+       "its drained top at the water's pressure: u rises to it, sigma'_v returns to gamma' z, "
+       "the water stays hydrostatic",
+       verify_free_water_column},
+      {"submerged-slope",
+       "two-phase soil under free water of varying depth: a sloping surface drained at the "
+       "water's pressure along it settles to the hydrostatic pore pressure of the water level",
+       verify_submerged_slope},
       {"rainfall-column",
        "two-phase soil, unsaturated: steady rain on a Gardner column above "
        "a drained base; the pressure-head profile against the closed form and the FEM stage's "

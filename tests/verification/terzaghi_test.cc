@@ -78,3 +78,37 @@ TEST(PondColumn, UnderAPondThePorePressureRisesToThePondsAndTheEffectiveStressCo
   EXPECT_LT(l.pond_error, 0.01);
   EXPECT_LT(l.stress_error, 0.02);
 }
+
+TEST(FreeWaterColumn, UnderAWaterBodyTheSoilDrainsAtTheWatersPressure) {
+  // The pond column with the pond as water particles (1 m of water over the column at
+  // dp = H/25): its weight q = rho_w g h_w loads the soil through the water:soil interaction, and
+  // the drained top takes the water's own pressure p_b there. The settled state: u = gamma_w z +
+  // p_b within 1 % of p_b at every depth (measured 0.03 %; a top drained at 0, as before, leaves
+  // the excess at 0, an error of 100 %); within 2 % of the weight q (measured 0.93 %: the SPH
+  // water at rest holds a pressure 0.9 % above its weight, the lattice term of the hydrostatic
+  // tank); sigma'_v = -gamma' z below the top three layers within the saturated column's 2 %,
+  // here of the total vertical stress q + gamma_sat z (measured 0.42 %): the error is one of
+  // the total stress, whose load q is ten times the soil's weight above the fourth layer; the
+  // water hydrostatic within the water-on-soil case's 2 % (measured 0.98 %).
+  const FreeWaterColumnLevel l = run_free_water_column_level(
+      geohazard::testing_support::verify_options("free-water-column"), 0);
+  EXPECT_GT(l.wet_surface, 0);
+  EXPECT_LT(l.own_pond_error, 0.01);
+  EXPECT_LT(l.pond_error, 0.02);
+  EXPECT_LT(l.stress_error, 0.02);
+  EXPECT_LT(l.water_error, 0.02);
+  EXPECT_NEAR(l.p_bottom / l.u_s, 1.0, 0.02);
+}
+
+TEST(SubmergedSlope, ASlopeUnderWaterDrainsAtTheWatersVaryingPressure) {
+  // A consolidating soil whose surface falls from 0.6 to 0.3 m over 1 m, under still water to
+  // z_w = 1 m (dp = 0.04 m), run for three drainage times of its deepest column: the drained
+  // surface takes the water's pressure, whose head over the surface varies from 0.4 to 0.7 m,
+  // and the pore pressure settles to one head z_w through the soil within 1 % (measured
+  // 0.53 %). A surface drained at 0, the rule before the water body was taken, gives 67 %; one
+  // uniform surface_pore_pressure cannot hold the two ends' heads at once.
+  const SubmergedSlopeLevel l =
+      run_submerged_slope_level(geohazard::testing_support::verify_options("submerged-slope"), 0);
+  EXPECT_GT(l.wet_surface, 20);
+  EXPECT_LT(l.head_error, 0.01);
+}
