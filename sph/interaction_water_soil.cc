@@ -1,10 +1,11 @@
 #include "sph/interaction_water_soil.h"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <map>
 
+#include "core/log.h"
 #include "sph/soil.h"
 #include "sph/water.h"
 
@@ -15,6 +16,10 @@ WaterSoilInteraction::WaterSoilInteraction(const WaterModule& water, SoilModule&
     : water_(water), soil_(soil), env_(env) {}
 
 void WaterSoilInteraction::initialize(ParticleSet& water, ParticleSet& soil) {
+  if (soil_.takes_free_water())
+    core::Log::info(
+        "water:soil: the consolidating soil's drained surface takes the water's own pressure "
+        "where the water stands over it (and sph.soil.surface_pore_pressure elsewhere)");
   // The weight of the water above a soil particle is a surcharge on its K0 stress: sigma_v
   // gains -g (water mass above in its column of width dp) / dp^(dim-1), the horizontal
   // stresses K0 times that (a laterally confined layer under a uniform load).
