@@ -29,8 +29,9 @@ TEST(SlideIntoWater, TheBodiesExchangeEnergyAndTheWaveMeetsHellerAndHagersFit) {
   EXPECT_GT(l.M, 0.11);
   EXPECT_LT(l.M, 10.02);
   // The wave was measured past the slide's deposit, and its largest first crest lies within
-  // 30 % of a_M = (4/9) P^(4/5) h (both ways; measured 13.9 % above, with the ramp's normal
-  // force relaxed over 0.02 s; 49 % above under plain Coulomb friction).
+  // 30 % of a_M = (4/9) P^(4/5) h (both ways; measured 6.2 % below, with the ramp's normal
+  // force relaxed over 0.02 s and separation; 13.9 % above without separation, 49 % above
+  // under plain Coulomb friction).
   EXPECT_GT(l.measured, 0.0);
   EXPECT_GE(l.measured_at, 2.0);
   EXPECT_NEAR(l.measured / l.predicted, 1.0, 0.30)
