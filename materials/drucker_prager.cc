@@ -31,15 +31,17 @@ void DruckerPrager::coefficients(DruckerPragerMatch match, double tan_phi, doubl
 }
 
 DruckerPrager::DruckerPrager(const Elasticity& elasticity, const Strength& strength,
-                             DruckerPragerMatch match)
+                             DruckerPragerMatch match, const InertialFriction& rheology)
     : el_(elasticity),
       st_(strength),
       match_(match),
       tan_phi0_(std::tan(strength.phi0)),
-      tan_phir_(std::tan(strength.phir))
-{
+      tan_phir_(std::tan(strength.phir)),
+      rheology_(rheology) {
   double k_unused;
   coefficients(match_, std::tan(st_.psi), 0.0, alpha_psi_, k_unused);
+  coefficients(match_, rheology_.active() ? rheology_.tan_phi2 : tan_phi0_, 0.0, alpha_2_,
+               k_unused);
 }
 
 double DruckerPrager::alpha_phi(double eps_p) const
@@ -111,10 +113,76 @@ Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, Tensor2&
   return Regime::tension;
 }
 
+Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, double dt,
+                                    Tensor2& stress) const {
+  const Regime regime = frozen_return(trial, eps_p, stress);
+  if (regime != Regime::surface || !rheology_.active() || !(dt > 0.0)) return regime;
+  double a_s, k;
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a_s, k);
+  const double b = std::min(alpha_psi_, a_s);
+  const double K = el_.bulk_modulus(), G = el_.shear_modulus();
+  const double I1 = trace(trial);
+  const Tensor2 s = deviator(trial);
+  const double sj = std::sqrt(0.5 * (s.array() * s.array()).sum());
+  // The static return's d_lambda bounds the root: there F <= 0, since mu(I) >= mu_s and the
+  // pressure stays positive on [0, x_s] (the trial is in compression and b >= 0).
+  const double x_s = (a_s * I1 + sj - k) / (G + 9.0 * K * a_s * b);
+  if (!(x_s > 0.0) || I1 >= 0.0) return regime;
+  const double da = std::max(alpha_2_ - a_s, 0.0);
+  const double rate_scale = rheology_.d * std::sqrt(rheology_.rho_s) / dt;
+  // F(x) = sqrt(J2)(x) + alpha(I(x)) I1(x) - k, strictly decreasing in x where I1(x) < 0.
+  auto F = [&](double x, double& dF) {
+    const double I1x = I1 - 9.0 * K * b * x;
+    const double p = -I1x / 3.0;
+    const double I = x * rate_scale / std::sqrt(p);
+    const double w = I / (rheology_.i0 + I);
+    const double dw_dI = rheology_.i0 / ((rheology_.i0 + I) * (rheology_.i0 + I));
+    const double dI_dx = rate_scale / std::sqrt(p) - I * 1.5 * K * b / p;
+    const double a = a_s + da * w;
+    dF = -G - 9.0 * K * b * a + da * dw_dI * dI_dx * I1x;
+    return sj - G * x + a * I1x - k;
+  };
+  // Safeguarded Newton on the bracket [0, x_s], F(0) > 0 >= F(x_s).
+  double lo = 0.0, hi = x_s, x = x_s, dF = 0.0;
+  double r = F(x, dF);
+  const double tol = 1e-13 * (sj + std::abs(a_s * I1) + std::abs(k));
+  for (int it = 0; it < 100 && std::abs(r) > tol; ++it) {
+    (r > 0.0 ? lo : hi) = x;
+    double next = dF < 0.0 ? x - r / dF : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (hi - lo <= 1e-15 * x_s) break;
+    x = next;
+    r = F(x, dF);
+  }
+  const double sj_new = sj - G * x;
+  stress =
+      (sj > 0.0 ? sj_new / sj : 0.0) * s + ((I1 - 9.0 * K * b * x) / 3.0) * Tensor2::Identity();
+  return Regime::surface;
+}
+
+namespace {
+/// The law with its return taken over a time increment (for the shared integration).
+struct RateReturn {
+  const DruckerPrager& law;
+  double dt;
+  const Elasticity& elasticity() const { return law.elasticity(); }
+  const Strength& strength() const { return law.strength(); }
+  Regime frozen_return(const Tensor2& trial, double eps_p, Tensor2& stress) const {
+    return law.frozen_return(trial, eps_p, dt, stress);
+  }
+};
+}  // namespace
+
 Regime DruckerPrager::update(PlasticState& state, const Tensor2& d_eps, const Tensor2& d_spin,
                              Tangent* tangent) const
 {
   return integrate(*this, state, d_eps, d_spin, tangent);
+}
+
+Regime DruckerPrager::update(PlasticState& state, const Tensor2& d_eps, const Tensor2& d_spin,
+                             double dt) const {
+  if (!rheology_.active()) return integrate(*this, state, d_eps, d_spin, nullptr);
+  return integrate(RateReturn{*this, dt}, state, d_eps, d_spin, nullptr);
 }
 
 } // namespace geohazard::materials

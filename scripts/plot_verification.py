@@ -18,6 +18,7 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
                                         against a, with Lube et al. 2005) and
                                         column-collapse-error.png (error against wall time per a)
   column-collapse-rough-separation.csv  the same for the rough base with separation
+  column-collapse-mu-i.csv           the same with the mu(I) rheology
   terzaghi.csv                       -> terzaghi.png (U(T_v) from the pore pressure and the
                                         settlement, and the isochrones, against the series)
   ogata-banks-profile.csv            -> ogata-banks-profile.png (c(x) at the finest level of
@@ -63,6 +64,7 @@ KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.
                 "bui-collapse-failure-line.csv",
                 "fem-charny.csv", "fem-kozeny.csv", "k0-column-profile.csv",
                 "column-collapse.csv", "column-collapse-rough-separation.csv",
+                "column-collapse-mu-i.csv",
                 "ogata-banks-profile.csv", "henry-isochlors.csv", "henry-open-sea-isochlors.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
@@ -702,6 +704,7 @@ def main(argv):
     plot_k0_profile(directory)
     plot_column_collapse(directory)
     plot_column_collapse(directory, "column-collapse-rough-separation", ", rough base, separation")
+    plot_column_collapse(directory, "column-collapse-mu-i", ", mu(I) rheology")
     plot_terzaghi(directory)
     plot_ogata_banks_profile(directory)
     plot_henry_isochlors(directory, "henry-isochlors",

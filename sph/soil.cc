@@ -28,7 +28,8 @@ const std::vector<std::string> material_keys = {
     "dp_match",          "k0",                      "wall_friction_angle", "hydraulic_conductivity",
     "retention",         "porosity",                "g_a",                 "g_n",
     "g_l",               "residual_saturation",     "k_rel_min",           "kozeny_carman",
-    "vertical_hydraulic_conductivity"};
+    "vertical_hydraulic_conductivity", "rheology",            "limiting_friction_angle",
+    "inertial_number_i0", "grain_diameter",         "grain_density"};
 // clang-format on
 
 materials::Strength read_strength(const core::Parameters& prm, const std::string& sec) {
@@ -74,6 +75,34 @@ SoilLaw::Model read_model(const core::Parameters& prm, const std::string& sec) {
                                : SoilLaw::Model::drucker_prager;
 }
 
+/// The mu(I) rheology of a material (inactive for rheology = rate_independent), with tan(phi'_2)
+/// reduced by the strength factor F like the static strength.
+materials::InertialFriction read_rheology(const core::Parameters& prm, const std::string& sec,
+                                          SoilLaw::Model model, const materials::Strength& st,
+                                          double F) {
+  materials::InertialFriction r;
+  if (prm.text(sec + ".rheology") != "mu_i") return r;
+  const std::string& file = prm.source_file();
+  if (model != SoilLaw::Model::drucker_prager)
+    throw core::InputError(file, sec + ".rheology",
+                           "the mu(I) rheology is a rate-dependent Drucker-Prager cone: it needs "
+                           "model = drucker_prager");
+  const double phi2 = prm.real(sec + ".limiting_friction_angle") * degree;
+  if (!(std::atan(std::tan(phi2) / F) > st.phi0 * (1 + 1e-12)))
+    throw core::InputError(file, sec + ".limiting_friction_angle",
+                           "the limiting friction angle phi'_2 of the mu(I) rheology must exceed "
+                           "the peak friction angle phi'_0");
+  r.tan_phi2 = std::tan(phi2) / F;
+  r.i0 = prm.real(sec + ".inertial_number_i0");
+  r.d = prm.real(sec + ".grain_diameter");
+  if (!(r.d > 0))
+    throw core::InputError(file, sec + ".grain_diameter",
+                           "the mu(I) rheology needs the grain diameter d > 0 of its inertial "
+                           "number I = gamma_dot d / sqrt(p / rho_s)");
+  r.rho_s = prm.real(sec + ".grain_density");
+  return r;
+}
+
 SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
                            const std::string& sec) {
   const std::string& file = prm.source_file();
@@ -89,20 +118,21 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
     st.psi = std::min(st.psi, st.phi0);
   }
   const double rho0 = prm.real(sec + ".density");
-  SoilMaterial m{name,
-                 sec,
-                 rho0,
-                 SoilLaw(read_model(prm, sec),
-                         materials::Elasticity{prm.real(sec + ".youngs_modulus"),
-                                               prm.real(sec + ".poisson_ratio")},
-                         st, read_match(prm, sec)),
-                 prm.real(sec + ".k0"),
-                 std::tan(prm.real(sec + ".wall_friction_angle") * degree),
-                 0,
-                 prm.real(sec + ".hydraulic_conductivity"),
-                 false,
-                 materials::Retention{},
-                 0.4};
+  SoilMaterial m{
+      name,
+      sec,
+      rho0,
+      SoilLaw(read_model(prm, sec),
+              materials::Elasticity{prm.real(sec + ".youngs_modulus"),
+                                    prm.real(sec + ".poisson_ratio")},
+              st, read_match(prm, sec), read_rheology(prm, sec, read_model(prm, sec), st, F)),
+      prm.real(sec + ".k0"),
+      std::tan(prm.real(sec + ".wall_friction_angle") * degree),
+      0,
+      prm.real(sec + ".hydraulic_conductivity"),
+      false,
+      materials::Retention{},
+      0.4};
   if (m.law.model() != SoilLaw::Model::elastic) {
     if (st.psi > st.phi0 + 1e-12)
       throw core::InputError(file, sec + ".dilation_angle",
@@ -157,9 +187,10 @@ SoilModule::PorePressure pore_rule(const std::string& mode) {
 }  // namespace
 
 SoilLaw::SoilLaw(Model model, const materials::Elasticity& elasticity,
-                 const materials::Strength& strength, materials::DruckerPragerMatch match)
+                 const materials::Strength& strength, materials::DruckerPragerMatch match,
+                 const materials::InertialFriction& rheology)
     : model_(model), elasticity_(elasticity) {
-  if (model == Model::drucker_prager) dp_.emplace(elasticity, strength, match);
+  if (model == Model::drucker_prager) dp_.emplace(elasticity, strength, match, rheology);
   if (model == Model::mohr_coulomb) mc_.emplace(elasticity, strength);
 }
 
@@ -207,6 +238,22 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "residual friction angle phi'_r (softening only)");
   s.add_real(section, "softening_strain", 0.1, 1e-9, 1e3, "-",
              "softening strain eps_p,r: end (linear) or e-folding (exponential) of the softening");
+  s.add_selection(section, "rheology", "rate_independent", "rate_independent|mu_i",
+                  "friction of the flowing soil: rate_independent (the cone of friction_angle at "
+                  "any rate), or mu_i, the mu(I) rheology of dense granular flow (Jop, Forterre "
+                  "& Pouliquen 2006) as a rate-dependent Drucker-Prager cone (materials/"
+                  "drucker_prager.h): mu(I) = mu_s + (mu_2 - mu_s) I / (I_0 + I) with the "
+                  "inertial number I = gamma_p_dot d / sqrt(p / rho_s) of the plastic flow, "
+                  "mu_s the cone of friction_angle and mu_2 that of limiting_friction_angle "
+                  "under dp_match; model = drucker_prager only");
+  s.add_real(section, "limiting_friction_angle", 0, 0, 89, "deg",
+             "limiting friction angle phi'_2 of the mu(I) rheology at large I (> phi'_0)");
+  s.add_real(section, "inertial_number_i0", 0.279, 1e-6, 10, "-",
+             "I_0 of the mu(I) rheology (0.279 for glass beads, Jop et al. 2005)");
+  s.add_real(section, "grain_diameter", 0, 0, 1, "m",
+             "grain diameter d of the mu(I) rheology's inertial number");
+  s.add_real(section, "grain_density", 2650, 1, 1e5, "kg/m3",
+             "grain (solid) density rho_s of the mu(I) rheology's inertial number");
   s.add_real(section, "tension_cutoff", -1, -1, 1e9, "Pa",
              "tensile strength sigma_t capping I1/3; -1 takes the apex of the cone");
   s.add_selection(section, "dp_match", "plane_strain", "plane_strain|outer|inner",
@@ -704,7 +751,7 @@ void SoilModule::update_configuration(ParticleSet& ps, double dt) {
       for (int a = 0; a < 3; ++a) state.stress(a, a) += chi_old * u_old;
     state.eps_p = eps_p[i];
     state.eps_pv = eps_pv[i];
-    const materials::Regime regime = table[material[i]].law.advance(state, d_eps, d_spin);
+    const materials::Regime regime = table[material[i]].law.advance(state, d_eps, d_spin, dt);
     if (regime != materials::Regime::elastic) ++plastic;
     if (gap && (regime == materials::Regime::apex || regime == materials::Regime::tension))
       gap[i] += std::max(0.0, state.eps_pv - eps_pv[i]);

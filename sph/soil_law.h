@@ -16,14 +16,14 @@ class SoilLaw {
  public:
   enum class Model { elastic, drucker_prager, mohr_coulomb };
   SoilLaw(Model model, const materials::Elasticity& elasticity, const materials::Strength& strength,
-          materials::DruckerPragerMatch match);
+          materials::DruckerPragerMatch match, const materials::InertialFriction& rheology = {});
 
   /// Advances the state by the strain increment d_eps [-] and the spin increment d_spin = W dt
-  /// [-] (tension positive, full 3D tensors; plane strain passes zero eps_zz). Returns the
-  /// regime of the update (always elastic for the elastic law).
+  /// [-] over the time step dt [s] (tension positive, full 3D tensors; plane strain passes zero
+  /// eps_zz). Returns the regime of the update (always elastic for the elastic law).
   materials::Regime advance(materials::PlasticState& state, const materials::Tensor2& d_eps,
-                            const materials::Tensor2& d_spin) const {
-    if (dp_) return dp_->update(state, d_eps, d_spin);
+                            const materials::Tensor2& d_spin, double dt) const {
+    if (dp_) return dp_->update(state, d_eps, d_spin, dt);
     if (mc_) return mc_->update(state, d_eps, d_spin);
     state.stress = materials::rotate_by_spin(state.stress, d_spin) +
                    elasticity_.stress_increment(d_eps);

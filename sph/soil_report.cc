@@ -44,6 +44,16 @@ nlohmann::json material_report(const SoilMaterial& m) {
     law["tension_cutoff [Pa]"] = dp.strength().tension_cutoff;
     law["alpha_phi"] = dp.alpha_phi(0);
     law["k_c [Pa]"] = dp.k_c(0);
+    if (const auto& r = dp.rheology(); r.active())
+      law["rheology"] = {{"name", "mu_i"},
+                         {"mu_s = 3 alpha_phi [-]", 3 * dp.alpha_phi(0)},
+                         {"mu_2 = 3 alpha(phi'_2) [-]", dp.mu_limit()},
+                         {"limiting_friction_angle phi'_2 [deg]", std::atan(r.tan_phi2) / degree},
+                         {"inertial_number_i0 [-]", r.i0},
+                         {"grain_diameter d [m]", r.d},
+                         {"grain_density rho_s [kg/m3]", r.rho_s}};
+    else
+      law["rheology"] = "rate_independent";
   }
   return {{"name", m.name},
           {"density [kg/m3]", m.rho0},

@@ -33,14 +33,15 @@ double lube_runout(double a) { return a < 2.3 ? 1.2 * a : 1.9 * std::pow(a, 2.0 
 double lube_height(double a) { return a < 1.15 ? a : std::pow(a, 0.4); }
 
 ColumnCollapseRun run_column_collapse(const VerifyOptions& options, double a, int level,
-                                      const std::vector<std::string>& overrides) {
+                                      const std::vector<std::string>& overrides,
+                                      const std::string& scene) {
   const double dp = coarsest_dp / std::pow(2.0, level);
   const double H0 = a * column_length;
   std::ostringstream column, name;
   column.precision(17);
   column << "geometry.fluid=0, 0, " << column_length << ", " << H0;
-  name << "column-collapse-a" << a << "-level" << level;
-  const std::string scene_file = options.scenes_dir + "/column-collapse.prm";
+  name << scene << "-a" << a << "-level" << level;
+  const std::string scene_file = options.scenes_dir + "/" + scene + ".prm";
   double g = 0;
   {
     Scene probe(scene_file, {});
@@ -101,13 +102,14 @@ ColumnCollapseRun run_column_collapse(const VerifyOptions& options, double a, in
   return out;
 }
 
-int verify_column_collapse(const VerifyOptions& options) {
+namespace {
+int verify_columns(const VerifyOptions& options, const std::string& scene) {
   std::vector<std::vector<double>> rows;
   bool passed = true;
   for (const double a : column_aspects) {
     std::vector<ColumnCollapseRun> runs;
     for (int k = 0; k < options.levels; ++k) {
-      runs.push_back(run_column_collapse(options, a, k));
+      runs.push_back(run_column_collapse(options, a, k, {}, scene));
       const ColumnCollapseRun& r = runs.back();
       // Second to third resolution (or the last two run).
       double change_deposit = std::nan(""), change_furthest = std::nan("");
@@ -146,7 +148,7 @@ int verify_column_collapse(const VerifyOptions& options) {
                       double(r.lost),
                       level_passed ? 1.0 : 0.0});
       std::ostringstream m;
-      m << "  column-collapse a = " << a << " level " << k << ": dp = " << r.result.dp << " m, "
+      m << "  " << scene << " a = " << a << " level " << k << ": dp = " << r.result.dp << " m, "
         << r.result.particles << " particles, " << r.result.steps << " steps, "
         << r.result.wall_seconds << " s, " << r.termination << " at " << r.end_time
         << " s: run-out " << r.runout << " (Lube " << lube_runout(a) << ", " << 100 * r.runout_error
@@ -160,7 +162,7 @@ int verify_column_collapse(const VerifyOptions& options) {
       core::Log::info(m.str());
     }
   }
-  write_table(options.output_dir + "/column-collapse.csv",
+  write_table(options.output_dir + "/" + scene + ".csv",
               {"a",
                "level",
                "dp [m]",
@@ -186,6 +188,15 @@ int verify_column_collapse(const VerifyOptions& options) {
                "passed"},
               rows);
   return passed ? 0 : 1;
+}
+}  // namespace
+
+int verify_column_collapse(const VerifyOptions& options) {
+  return verify_columns(options, "column-collapse");
+}
+
+int verify_column_collapse_mu_i(const VerifyOptions& options) {
+  return verify_columns(options, "column-collapse-mu-i");
 }
 
 }  // namespace geohazard::pipelines

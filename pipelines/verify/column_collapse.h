@@ -51,8 +51,11 @@ struct ColumnCollapseRun {
   std::size_t lost = 0;                       ///< particles that left the tank
 };
 
-/// Runs the column of aspect ratio a at level k (dp = L0 / (10 2^k)) with overrides.
+/// Runs the column of aspect ratio a at level k (dp = L0 / (10 2^k)) with overrides, from the
+/// scene pipelines/scenes/<scene>.prm (column-collapse, or column-collapse-mu-i with the mu(I)
+/// rheology).
 ColumnCollapseRun run_column_collapse(const VerifyOptions& options, double a, int level,
-                                      const std::vector<std::string>& overrides = {});
+                                      const std::vector<std::string>& overrides = {},
+                                      const std::string& scene = "column-collapse");
 
 }  // namespace geohazard::pipelines

@@ -26,6 +26,7 @@ int verify_vertical_cut(const VerifyOptions& options);
 int verify_soil_incline(const VerifyOptions& options);
 int verify_base_shear(const VerifyOptions& options);
 int verify_column_collapse(const VerifyOptions& options);
+int verify_column_collapse_mu_i(const VerifyOptions& options);
 int verify_fem_charny(const VerifyOptions& options);
 int verify_fem_kozeny(const VerifyOptions& options);
 int verify_fem_gardner(const VerifyOptions& options);
@@ -111,6 +112,10 @@ const std::vector<VerificationCase>& verification_cases() {
        "granular columns of aspect ratio 0.5 to 4 collapsing onto a rough "
        "base: deposit run-out (two ways) and final wall height against Lube et al. (2005)",
        verify_column_collapse},
+      {"column-collapse-mu-i",
+       "the granular columns of column-collapse with the mu(I) rheology of the soil cone "
+       "(sph.soil.rheology = mu_i): the same deposit measures against Lube et al. (2005)",
+       verify_column_collapse_mu_i},
       {"terzaghi",
        "two-phase soil: a saturated column loaded on its drained top consolidates; "
        "U(T_v) and the isochrones against Terzaghi's series",

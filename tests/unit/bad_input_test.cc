@@ -154,6 +154,21 @@ const std::vector<BadCase> cases = {
     scene("retention_n_not_above_one", "consolidating_column.prm",
           {"sph.soil.g_n", "must exceed 1"})
         .with_args({"--set", "sph.soil.retention=van_genuchten", "--set", "sph.soil.g_n=1"}),
+    // The mu(I) rheology of the soil cone.
+    scene("mu_i_without_drucker_prager", "consolidating_column.prm",
+          {"sph.soil.rheology", "model = drucker_prager"})
+        .with_args({"--set", "sph.soil.rheology=mu_i", "--set", "sph.soil.model=mohr_coulomb",
+                    "--set", "sph.soil.grain_diameter=0.001", "--set",
+                    "sph.soil.limiting_friction_angle=60"}),
+    scene("mu_i_without_grain_diameter", "consolidating_column.prm",
+          {"sph.soil.grain_diameter", "d > 0"})
+        .with_args({"--set", "sph.soil.rheology=mu_i", "--set", "sph.soil.model=drucker_prager",
+                    "--set", "sph.soil.limiting_friction_angle=60"}),
+    scene("mu_i_limit_below_static_friction", "consolidating_column.prm",
+          {"sph.soil.limiting_friction_angle", "must exceed the peak friction angle"})
+        .with_args({"--set", "sph.soil.rheology=mu_i", "--set", "sph.soil.model=drucker_prager",
+                    "--set", "sph.soil.grain_diameter=0.001", "--set",
+                    "sph.soil.limiting_friction_angle=10"}),
     scene("porosity_outside_0_1", "porosity_outside.prm", {"Line <17>", "porosity", "1.5"}),
     scene("rainfall_without_retention", "consolidating_column.prm",
           {"sph.soil.retention", "rainfall needs the retention law"})

@@ -160,6 +160,32 @@ TEST(SoilMaterials, TheStrengthFactorDividesCohesionAndTanPhiOfEveryMaterial) {
   }
 }
 
+TEST(SoilMaterials, EachMaterialTakesItsOwnRheologyAndTheStrengthFactorReducesItsLimit) {
+  // The fill flows with mu(I), the cover is rate-independent; F = 2 divides tan(phi'_2) as it
+  // divides tan(phi'_0).
+  const core::Parameters prm = core::read_scene(
+      pipelines::scene_schema(), layers_scene,
+      {"sph.soil.model=drucker_prager", "sph.soil.fill.rheology=mu_i",
+       "sph.soil.fill.limiting_friction_angle=40", "sph.soil.fill.grain_diameter=0.002",
+       "sph.soil.fill.inertial_number_i0=0.4", "sph.soil.fill.grain_density=2500",
+       "sph.soil.strength_factor=2"});
+  SoilModule soil(prm, read_environment(prm));
+  const auto& cover = soil.materials()[0].law.drucker_prager();
+  const auto& fill = soil.materials()[1].law.drucker_prager();
+  EXPECT_FALSE(cover.rheology().active());
+  ASSERT_TRUE(fill.rheology().active());
+  EXPECT_NEAR(fill.rheology().tan_phi2, std::tan(40 * M_PI / 180) / 2, 1e-14);
+  EXPECT_EQ(fill.rheology().d, 0.002);
+  EXPECT_EQ(fill.rheology().i0, 0.4);
+  EXPECT_EQ(fill.rheology().rho_s, 2500);
+  // The plane-strain cone of phi'_2: mu_2 = 3 tan / sqrt(9 + 12 tan^2).
+  const double t = std::tan(40 * M_PI / 180) / 2;
+  EXPECT_NEAR(fill.mu_limit(), 3 * t / std::sqrt(9 + 12 * t * t), 1e-14);
+  const nlohmann::json report = soil.report();
+  EXPECT_EQ(report["materials"][0]["law"]["rheology"], "rate_independent") << report.dump(1);
+  EXPECT_EQ(report["materials"][1]["law"]["rheology"]["name"], "mu_i") << report.dump(1);
+}
+
 // The residual-zone trigger (sph.soil.residual_zone = all): the fill (linear softening to phi'_r
 // = 10 deg) starts fully softened, the cover (no softening) keeps its strength. Both layers
 // start in the K0 state (K0 = 0.33 and 0.43), inside the peak Mohr-Coulomb cone of 35 deg
