@@ -130,12 +130,75 @@ void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& p
   }
 }
 
+/// A .prm scene's `set` lines, each key once per section, and at least one of them: a key set
+/// twice (the later value would win silently) and a file that sets nothing are input errors.
+void check_prm_lines(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<std::string> sections;
+  std::map<std::string, int> first_line;
+  std::string line;
+  auto trim = [](const std::string& t) {
+    const auto b = t.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return std::string();
+    return t.substr(b, t.find_last_not_of(" \t\r") - b + 1);
+  };
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string text = trim(line.substr(0, line.find('#')));
+    const auto word = text.substr(0, text.find_first_of(" \t"));
+    if (word == "subsection") {
+      sections.push_back(trim(text.substr(word.size())));
+    } else if (word == "end") {
+      if (!sections.empty()) sections.pop_back();
+    } else if (word == "set") {
+      const auto eq = text.find('=');
+      if (eq == std::string::npos) continue;  // deal.II names the line
+      std::string path;
+      for (const auto& section : sections) path += section + ".";
+      path += trim(text.substr(word.size(), eq - word.size()));
+      const auto [it, fresh] = first_line.emplace(path, number);
+      if (!fresh)
+        throw InputError(file, path,
+                         "set twice in one section (line " + std::to_string(it->second) +
+                             " and line " + std::to_string(number) + "); keep one");
+    }
+  }
+  if (first_line.empty())
+    throw InputError(file, "", "the scene file is empty: it sets no key (see print-parameters)");
+}
+
 void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& prm,
                      const std::string& file, bool lenient) {
   std::ifstream in(file);
   nlohmann::json root;
+  // Every open object's path and keys, to refuse a key given twice in one object (the parser
+  // would keep the last value silently).
+  struct Open {
+    std::string path;
+    std::vector<std::string> keys;
+  };
+  std::vector<Open> open;
+  std::string last_key, duplicate;
+  using event_t = nlohmann::json::parse_event_t;
+  const nlohmann::json::parser_callback_t each = [&](int, event_t event, nlohmann::json& parsed) {
+    if (event == event_t::object_start)
+      open.push_back({open.empty()               ? std::string()
+                      : open.back().path.empty() ? last_key
+                                                 : open.back().path + "." + last_key,
+                      {}});
+    if (event == event_t::object_end && !open.empty()) open.pop_back();
+    if (event == event_t::key && !open.empty()) {
+      last_key = parsed.get<std::string>();
+      auto& seen = open.back().keys;
+      if (duplicate.empty() && std::find(seen.begin(), seen.end(), last_key) != seen.end())
+        duplicate = open.back().path.empty() ? last_key : open.back().path + "." + last_key;
+      seen.push_back(last_key);
+    }
+    return true;
+  };
   try {
-    root = nlohmann::json::parse(in);
+    root = nlohmann::json::parse(in, each);
+    if (!duplicate.empty())
+      throw InputError(file, duplicate, "given twice in one object; keep one");
   } catch (const nlohmann::json::parse_error& e) {
     // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
     std::string m = e.what();
@@ -146,6 +209,8 @@ void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& pr
   if (!root.is_object())
     throw InputError(file, "", std::string("a JSON scene must be an object of sections, not a ") +
                                    "JSON " + root.type_name());
+  if (root.empty())
+    throw InputError(file, "", "the scene file is empty: it sets no key (see print-parameters)");
   read_json_object(schema, prm, root, "", file, lenient);
 }
 
@@ -382,8 +447,10 @@ Parameters read_pass(const ParameterSchema& schema, const std::string& file,
   try {
     if (ends_with(file, ".json"))
       read_json_scene(schema, prm, file, lenient);
-    else
+    else {
+      if (!lenient) check_prm_lines(file);
       prm.parse_input(file, "", lenient, false);
+    }
   } catch (const InputError&) {
     throw;
   } catch (const dealii::ExceptionBase& e) {

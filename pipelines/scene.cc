@@ -48,6 +48,13 @@ core::ParameterSchema scene_schema() {
 Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
     : prm_(core::read_scene(scene_schema(), file, overrides)) {
   if (prm_.text("scene.name").empty()) prm_.set("scene.name", fs::path(file).stem().string());
+  // The name is the folder of the run's output under the output root: one path component.
+  if (const std::string name = prm_.text("scene.name");
+      name.find_first_of("/\\") != std::string::npos || name == "." || name == "..")
+    throw core::InputError(file, "scene.name",
+                           "'" + name +
+                               "' must be one folder name (no '/' or '\\', not '.' or "
+                               "'..'): it names the output folder out/<name>");
   const auto st = stages();
   if (st.empty()) throw core::InputError(file, "scene.stages", "the scene names no stage");
   const auto has = [&](const char* stage) { return std::find(st.begin(), st.end(), stage) != st.end(); };
@@ -96,6 +103,28 @@ Scene::Scene(const std::string& file, const std::vector<std::string>& overrides)
   }
   if (sph_ && fem_init::mpi_size() > 1)
     throw core::InputError(file, "scene.stages", "the sph stage runs on one MPI process only");
+  check_overrides(overrides);
+}
+
+void Scene::check_overrides(const std::vector<std::string>& overrides) const {
+  // A --set of a stage the scene does not run is an error; one of a module it does not hold, or
+  // of a section no stage reads, has no effect, which a warning says.
+  const auto st = stages();
+  for (const auto& o : overrides) {
+    const auto parts = core::split_trimmed(o.substr(0, o.find('=')), '\n');
+    const std::string path = parts.empty() ? std::string() : parts.front();
+    if (uses(path)) continue;
+    for (const char* stage : {"fem", "coupling", "sph"}) {
+      const std::string prefix = std::string(stage) + ".";
+      if (path.compare(0, prefix.size(), prefix) == 0 &&
+          std::find(st.begin(), st.end(), stage) == st.end())
+        throw core::InputError("--set " + o + ": the scene has no " + stage +
+                               " stage (scene.stages = " + prm_.text("scene.stages") + ")");
+    }
+    core::Log::warning("--set " + o + ": the scene does not use this key (scene.stages = " +
+                       prm_.text("scene.stages") + ", sph.modules = " + prm_.text("sph.modules") +
+                       "); it has no effect");
+  }
 }
 
 Scene::~Scene() = default;
@@ -250,6 +279,11 @@ int Scene::run(const RunOptions& options) {
                            "a scene with the coupling stage cannot be restarted yet (its SPH "
                            "stage starts from the coupling's particle file); --from sph reruns "
                            "the runout from that file");
+  if (restart && !sph_)
+    throw core::InputError(options.restart_file, "--restart",
+                           "a checkpoint continues an SPH run: the scene has no sph stage "
+                           "(scene.stages = " +
+                               prm_.text("scene.stages") + ")");
   if (restart && !fs::is_regular_file(options.restart_file))
     throw core::InputError(options.restart_file, "--restart", "checkpoint file not found");
   if (!from.empty()) {

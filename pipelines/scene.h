@@ -56,6 +56,9 @@ class Scene {
   bool uses(const std::string& path) const;
   /// The sections (dotted) of the keys the scene uses, in declaration order.
   std::vector<std::string> used_sections() const;
+  /// Refuses a --set (section.key=value) of a stage the scene does not have, and warns of one
+  /// the scene does not use otherwise (a module it does not hold).
+  void check_overrides(const std::vector<std::string>& overrides) const;
   /// Runs every stage; returns the process exit status. Throws InputError before anything is
   /// written when the output directory cannot be used.
   int run(const RunOptions& options);

@@ -297,7 +297,22 @@ const std::vector<BadCase> cases = {
     command("output_permission_denied", {}, {"{work}/locked", "permission denied"})
         .with_setup({Prepare::read_only_directory})
         .with_output("{work}/locked/out"),
+    // Scenes that set nothing, set a key twice, or name an output outside the output root.
+    scene("empty_scene", "empty.prm", {"empty", "sets no key"}),
+    scene("empty_json_scene", "empty.json", {"empty", "sets no key"}),
+    scene("key_set_twice", "duplicate_key.prm", {"sph.dp", "set twice", "line 9", "line 10"}),
+    scene("json_key_given_twice", "duplicate_key.json", {"sph.water.density", "given twice"}),
+    scene("scene_name_escapes_the_output_root", "scene_name_escapes.prm",
+          {"scene.name", "'../bad-input'", "one folder name"}),
+    // A --set of a stage the scene does not run.
+    command("set_of_a_stage_the_scene_lacks", {"--set", "fem.mesh=site.msh"},
+            {"--set fem.mesh=site.msh", "no fem stage", "scene.stages = sph"}),
     // --restart checkpoints.
+    scene("restart_without_sph_stage", "fem_reference.prm",
+          {"{work}/x.h5", "--restart", "no sph stage"})
+        .with_args({"--restart", "{work}/x.h5"})
+        .with_setup({Prepare::text_checkpoint})
+        .cli(),
     command("restart_missing", {"--restart", "{work}/none.h5"}, {"{work}/none.h5", "not found"}),
     command("restart_text_file", {"--restart", "{work}/x.h5"},
             {"{work}/x.h5", "not a readable HDF5 file"})
