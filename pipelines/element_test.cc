@@ -298,6 +298,12 @@ int run_element_test(const ElementTestOptions& o) {
   if (!(o.setup.K0 > 0.0 && o.setup.K0 < 3.0)) throw core::InputError("", "K0", "expected (0, 3)");
   if (!(o.setup.d_gamma > 0.0 && o.setup.d_gamma < 1e-2))
     throw core::InputError("", "d-gamma", "expected 0 < d_gamma < 0.01");
+  if (!(o.max_cycles >= 1.0 && o.max_cycles <= 1e5))
+    throw core::InputError("", "max-cycles",
+                           "expected 1 <= cycles <= 1e5, not " + std::to_string(o.max_cycles));
+  if (!(o.gamma_max > 0.0 && o.gamma_max <= 10.0))
+    throw core::InputError("", "gamma-max",
+                           "expected 0 < gamma_max <= 10, not " + std::to_string(o.gamma_max));
   core::check_output_directory(o.output_dir, o.overwrite, false);
   core::create_output_directory(o.output_dir);
   const std::string dir = o.output_dir + "/";

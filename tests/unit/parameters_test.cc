@@ -105,11 +105,16 @@ TEST(Parameters, ReadsPrmAndAppliesDefaults) {
   for (const auto& e : schema.entries()) EXPECT_TRUE(p.has(e.path())) << e.path();
 }
 
-TEST(Parameters, EmptySceneGivesEveryDefault) {
-  const std::string file = write(test_dir() + "/empty.prm", "# nothing set\n");
+TEST(Parameters, UnsetKeysTakeTheirDefaultsAndASceneSettingNothingIsAnError) {
+  const std::string file = write(test_dir() + "/one.prm", "# only the title\nset title = demo\n");
   const auto schema = demo_schema();
   const Parameters p = read_scene(schema, file, {});
-  for (const auto& e : schema.entries()) EXPECT_EQ(p.text(e.path()), e.default_value) << e.path();
+  EXPECT_EQ(p.text("title"), "demo");
+  for (const auto& e : schema.entries())
+    if (e.path() != "title") EXPECT_EQ(p.text(e.path()), e.default_value) << e.path();
+  // A file that sets nothing is more likely a wrong file than a wish for every default.
+  const std::string empty = write(test_dir() + "/empty.prm", "# nothing set\n");
+  EXPECT_THROW(read_scene(schema, empty, {}), InputError);
   // The real default is stored with 17 digits, so it reads back as the same double.
   EXPECT_EQ(p.real("solver.tolerance"), 1e-6);
   EXPECT_EQ(p.real("solver.preconditioner.relaxation"), 1.2);

@@ -65,6 +65,18 @@ TEST(Pm4SandCli, OutOfRangeValueIsRejected) {
   EXPECT_FALSE(fs::exists(w / "out"));
 }
 
+TEST(Pm4SandCli, CycleAndStrainLimitsOutOfRangeOrNanAreRejected) {
+  for (const std::string option : {"--max-cycles -5", "--max-cycles nan", "--max-cycles 0",
+                                   "--gamma-max -0.1", "--gamma-max nan", "--gamma-max 0"}) {
+    const fs::path w = fresh("limits");
+    const CliResult r = run_cli(option, w);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.err;
+    const std::string name = option.substr(2, option.find(' ') - 2);
+    EXPECT_NE(r.err.find(name), std::string::npos) << option << ": " << r.err;
+    EXPECT_FALSE(fs::exists(w / "out")) << option;
+  }
+}
+
 TEST(Pm4SandCli, UnknownProtocolIsRejected) {
   const fs::path w = fresh("protocol");
   const CliResult r = run_cli("--protocol triaxial", w);

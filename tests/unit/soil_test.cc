@@ -368,6 +368,50 @@ TEST(Soil, ElasticUpdateFollowsHookeAndRotatesObjectively) {
   }
 }
 
+TEST(Soil, MuOfISoilShearsAtTheFrictionOfItsInertialNumber) {
+  // A steady pure shear v = (e x, -e y) (gamma_dot = 2 e, no volume change) of a block at mean
+  // pressure p0 with sph.soil.rheology = mu_i: each particle's stress must reach
+  // sqrt(J2) = mu(I) p0, I = gamma_dot d / sqrt(p0 / rho_s), the law's steady state, so the
+  // module hands its time step to the law. mu_s and mu_2: the plane-strain cones of 30 and 40 deg.
+  const Environment env = environment(2);
+  SoilModule soil(soil_parameters({{"sph.soil.model", "drucker_prager"},
+                                   {"sph.soil.initial_stress", "zero"},
+                                   {"sph.soil.artificial_stress", "false"},
+                                   {"sph.soil.kernel_correction", "true"},
+                                   {"sph.soil.friction_angle", "30"},
+                                   {"sph.soil.rheology", "mu_i"},
+                                   {"sph.soil.limiting_friction_angle", "40"},
+                                   {"sph.soil.grain_diameter", "0.001"},
+                                   {"sph.soil.grain_density", "2650"},
+                                   {"sph.soil.inertial_number_i0", "0.3"}}),
+                  env);
+  Block b = make_block(env, soil, 10);
+  const double p0 = 2e3, I = 0.1, gamma_dot = I * std::sqrt(p0 / 2650) / 0.001, dt = 1e-4;
+  double* v = b.ps.data(Field::velocity);
+  double* st = b.ps.data(Field::stress);
+  const double* x = b.ps.data(Field::position);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    v[2 * i] = 0.5 * gamma_dot * x[2 * i];
+    v[2 * i + 1] = -0.5 * gamma_dot * x[2 * i + 1];
+    for (int c = 0; c < 3; ++c) st[6 * i + c] = -p0;
+  }
+  soil.configuration_rates(b.ps, b.neighbours);
+  for (int step = 0; step < 200; ++step) soil.update_configuration(b.ps, dt);
+  auto cone = [](double deg) {
+    const double t = std::tan(deg * M_PI / 180);
+    return 3 * t / std::sqrt(9 + 12 * t * t);
+  };
+  const double mu = cone(30) + (cone(40) - cone(30)) * I / (0.3 + I);
+  for (std::size_t i = 0; i < b.ps.size(); ++i) {
+    const double* si = st + 6 * i;
+    const double p = -(si[0] + si[1] + si[2]) / 3;
+    const double sx = si[0] + p, sy = si[1] + p, sz = si[2] + p;
+    const double j2 = 0.5 * (sx * sx + sy * sy + sz * sz) + si[3] * si[3];
+    EXPECT_NEAR(p, p0, 1e-9 * p0);
+    EXPECT_NEAR(std::sqrt(j2) / p, mu, 1e-9) << "particle " << i;
+  }
+}
+
 TEST(Soil, UndrainedPorePressureFollowsTheVolumeAtThePoreFluidsBulkModulus) {
   // A saturated block (sigma' = -1e5 Pa, u = 5e4 Pa) compressed in x at the rate e (plane
   // strain, elastic skeleton): d eps_v = -e dt, so du = K_f e dt and the total stress
