@@ -73,16 +73,23 @@ double DruckerPrager::yield_function(const Tensor2& sigma, double eps_p) const
   return a * trace(sigma) + std::sqrt(j2(sigma)) - k;
 }
 
-Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, Tensor2& stress) const
-{
-  double a, k;
-  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a, k);
+DruckerPrager::ConeTrial DruckerPrager::cone_trial(const Tensor2& trial, double eps_p) const {
+  ConeTrial c;
+  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), c.a, c.k);
   // The dilatancy cannot exceed the current friction (softened phi below psi).
-  const double b = std::min(alpha_psi_, a);
-  const double K = el_.bulk_modulus(), G = el_.shear_modulus();
-  const double I1 = trace(trial);
-  const Tensor2 s = deviator(trial);
-  const double sj = std::sqrt(0.5 * (s.array() * s.array()).sum());
+  c.b = std::min(alpha_psi_, c.a);
+  c.K = el_.bulk_modulus();
+  c.G = el_.shear_modulus();
+  c.I1 = trace(trial);
+  c.s = deviator(trial);
+  c.sj = std::sqrt(0.5 * (c.s.array() * c.s.array()).sum());
+  return c;
+}
+
+Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, Tensor2& stress) const {
+  const ConeTrial c = cone_trial(trial, eps_p);
+  const double a = c.a, k = c.k, b = c.b, K = c.K, G = c.G, I1 = c.I1, sj = c.sj;
+  const Tensor2& s = c.s;
   const double apex = a > 0.0 ? k / a : std::numeric_limits<double>::infinity();
   const double cap = st_.tension_cutoff >= 0.0 ? std::min(3.0 * st_.tension_cutoff, apex) : apex;
   const double f = a * I1 + sj - k;
@@ -117,13 +124,9 @@ Regime DruckerPrager::frozen_return(const Tensor2& trial, double eps_p, double d
                                     Tensor2& stress) const {
   const Regime regime = frozen_return(trial, eps_p, stress);
   if (regime != Regime::surface || !rheology_.active() || !(dt > 0.0)) return regime;
-  double a_s, k;
-  coefficients(match_, tan_phi(eps_p), st_.cohesion(eps_p), a_s, k);
-  const double b = std::min(alpha_psi_, a_s);
-  const double K = el_.bulk_modulus(), G = el_.shear_modulus();
-  const double I1 = trace(trial);
-  const Tensor2 s = deviator(trial);
-  const double sj = std::sqrt(0.5 * (s.array() * s.array()).sum());
+  const ConeTrial c = cone_trial(trial, eps_p);
+  const double a_s = c.a, k = c.k, b = c.b, K = c.K, G = c.G, I1 = c.I1, sj = c.sj;
+  const Tensor2& s = c.s;
   // The static return's d_lambda bounds the root: there F <= 0, since mu(I) >= mu_s and the
   // pressure stays positive on [0, x_s] (the trial is in compression and b >= 0).
   const double x_s = (a_s * I1 + sj - k) / (G + 9.0 * K * a_s * b);

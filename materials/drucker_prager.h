@@ -111,6 +111,15 @@ class DruckerPrager {
     return tan_phi0_ + (tan_phir_ - tan_phi0_) * st_.residual_fraction(eps_p);
   }
 
+  /// The cone at eps_p and the invariants of a trial stress, as both returns start.
+  struct ConeTrial {
+    double a, k, b;  ///< alpha_phi, k_c, alpha_psi capped at alpha_phi
+    double K, G;     ///< bulk and shear moduli [Pa]
+    double I1, sj;   ///< tr(trial) and sqrt(J2(trial)) [Pa]
+    Tensor2 s;       ///< dev(trial) [Pa]
+  };
+  ConeTrial cone_trial(const Tensor2& trial, double eps_p) const;
+
   DruckerPragerMatch match_;
   double alpha_psi_;
   double tan_phi0_, tan_phir_;  ///< tan(phi'_0), tan(phi'_r) [-]
