@@ -139,6 +139,9 @@ class SphStage {
   /// every source (materials of all modules in one table) that is split by material
   /// (sph/bodies.cc).
   void fill_bodies(const std::vector<std::string>& names);
+  /// Refuses (InputError on sph.dp) sources whose particles cannot fit in the machine's memory
+  /// even at a floor of bytes per particle, before anything is filled.
+  void check_particle_memory() const;
   /// Creates the interactions of sph.interactions (all: every pair whose modules have one) and
   /// allocates the fields they need (sph/bodies.cc, as fill_bodies).
   void setup_interactions();

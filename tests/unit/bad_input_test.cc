@@ -304,6 +304,11 @@ const std::vector<BadCase> cases = {
     scene("json_key_given_twice", "duplicate_key.json", {"sph.water.density", "given twice"}),
     scene("scene_name_escapes_the_output_root", "scene_name_escapes.prm",
           {"scene.name", "'../bad-input'", "one folder name"}),
+    // Sources whose particles cannot fit in memory (1.25e9 particles, at least 100 GB), refused
+    // from their sizes before anything is filled.
+    scene("particles_exceed_memory", "reference.prm",
+          {"sph.dp", "1.25e+09 particles", "GB of memory"})
+        .with_args({"--set", "sph.dp=0.00002"}),
     // A --set of a stage the scene does not run.
     command("set_of_a_stage_the_scene_lacks", {"--set", "fem.mesh=site.msh"},
             {"--set fem.mesh=site.msh", "no fem stage", "scene.stages = sph"}),
