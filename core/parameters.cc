@@ -99,7 +99,14 @@ void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& p
     const std::string path = section.empty() ? key : section + "." + key;
     const ParameterEntry* entry = schema.find(path);
     const nlohmann::json* value = &item;
-    if (item.is_object() && entry != nullptr && item.contains("value")) value = &item["value"];
+    if (item.is_object() && entry != nullptr && item.contains("value")) {
+      value = &item["value"];
+      // The members deal.II writes beside a value (print_parameters in JSON) and nothing else.
+      for (const auto& [member, unused] : item.items())
+        if (member != "value" && member != "default_value" && member != "documentation" &&
+            member != "pattern" && member != "pattern_description" && member != "actual_value")
+          throw InputError(file, path, "unknown member '" + member + "' beside its value");
+    }
     if (value->is_object() && entry == nullptr) {
       if (!declares_section(schema, path)) {
         if (lenient) continue;

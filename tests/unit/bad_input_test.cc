@@ -302,6 +302,8 @@ const std::vector<BadCase> cases = {
     scene("empty_json_scene", "empty.json", {"empty", "sets no key"}),
     scene("key_set_twice", "duplicate_key.prm", {"sph.dp", "set twice", "line 9", "line 10"}),
     scene("json_key_given_twice", "duplicate_key.json", {"sph.water.density", "given twice"}),
+    scene("json_member_beside_a_value", "member_beside_value.json",
+          {"sph.dp", "unknown member 'units'"}),
     scene("scene_name_escapes_the_output_root", "scene_name_escapes.prm",
           {"scene.name", "'../bad-input'", "one folder name"}),
     // Sources whose particles cannot fit in memory (1.25e9 particles, at least 100 GB), refused
