@@ -35,7 +35,8 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 namespace {
 fs::path nearest_existing_ancestor(fs::path p) {
   p = fs::absolute(p);
-  while (!p.empty() && !fs::exists(p)) {
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(p, ec)) {
     if (p == p.parent_path()) break;
     p = p.parent_path();
   }
@@ -46,6 +47,10 @@ fs::path nearest_existing_ancestor(fs::path p) {
 void check_output_directory(const std::string& directory, bool overwrite, bool restart) {
   std::error_code ec;
   const fs::path dir(directory);
+  (void)fs::status(dir, ec);
+  if (ec == std::errc::filename_too_long)
+    throw InputError("output directory " + directory +
+                     ": the path or one of its names is too long for the file system");
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw InputError("output directory " + directory + " exists and is not a directory");

@@ -289,6 +289,8 @@ const std::vector<BadCase> cases = {
     command("output_parent_is_file", {}, {"{work}/file.txt", "not a directory"})
         .with_setup({Prepare::regular_file})
         .with_output("{work}/file.txt/out"),
+    command("output_name_too_long", {}, {"too long for the file system"})
+        .with_output("{work}/" + std::string(300, 'o')),
     command("output_is_file", {}, {"{work}/file.txt", "exists and is not a directory"})
         .with_setup({Prepare::regular_file})
         .with_output("{work}/file.txt"),
