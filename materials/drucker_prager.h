@@ -45,10 +45,6 @@ struct InertialFriction {
   double d = 0;         ///< grain diameter d [m]; 0: rate-independent
   double rho_s = 2650;  ///< grain density rho_s [kg/m3]
   bool active() const { return d > 0; }
-  /// I_0 (mu - mu_s) / (mu_2 - mu): the inertial number at which the cone holds friction mu.
-  static double inertial_number(double mu, double mu_s, double mu_2, double i0) {
-    return i0 * (mu - mu_s) / (mu_2 - mu);
-  }
 };
 
 /// The state carried per material point.
