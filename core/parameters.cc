@@ -117,6 +117,11 @@ void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& p
     }
     if (entry == nullptr) {
       if (lenient) continue;
+      if (declares_section(schema, path))
+        throw InputError(file, path,
+                         std::string("is a section: expected an object of its keys, "
+                                     "not a JSON ") +
+                             value->type_name());
       throw InputError(file, path, "no such key is declared (see print-parameters)");
     }
     std::string text;
@@ -138,8 +143,10 @@ void read_json_object(const ParameterSchema& schema, dealii::ParameterHandler& p
 }
 
 /// A .prm scene's `set` lines, each key once per section, and at least one of them: a key set
-/// twice (the later value would win silently) and a file that sets nothing are input errors.
-void check_prm_lines(const std::string& file) {
+/// twice (the later value would win silently), a `set` without '=', a value given to a section
+/// (not checked in the lenient pass, whose schema lacks the named sections) and a file that
+/// sets nothing are input errors.
+void check_prm_lines(const ParameterSchema& schema, const std::string& file, bool lenient) {
   std::ifstream in(file);
   std::vector<std::string> sections;
   std::map<std::string, int> first_line;
@@ -158,10 +165,22 @@ void check_prm_lines(const std::string& file) {
       if (!sections.empty()) sections.pop_back();
     } else if (word == "set") {
       const auto eq = text.find('=');
-      if (eq == std::string::npos) continue;  // deal.II names the line
       std::string path;
       for (const auto& section : sections) path += section + ".";
+      if (eq == std::string::npos) {
+        const std::string rest = trim(text.substr(word.size()));
+        throw InputError(file, path + rest.substr(0, rest.find_first_of(" \t")),
+                         "line " + std::to_string(number) + " '" + text +
+                             "' has no '=': expected set KEY = VALUE");
+      }
       path += trim(text.substr(word.size(), eq - word.size()));
+      if (!lenient && schema.find(path) == nullptr && declares_section(schema, path))
+        throw InputError(file, path,
+                         "line " + std::to_string(number) +
+                             " gives a value to a section: "
+                             "expected subsection " +
+                             path.substr(path.rfind('.') + 1) + " ... end with the keys of " +
+                             path);
       const auto [it, fresh] = first_line.emplace(path, number);
       if (!fresh)
         throw InputError(file, path,
@@ -206,6 +225,14 @@ void read_json_scene(const ParameterSchema& schema, dealii::ParameterHandler& pr
     root = nlohmann::json::parse(in, each);
     if (!duplicate.empty())
       throw InputError(file, duplicate, "given twice in one object; keep one");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number the parser cannot hold (1e999): name the key it was the value of.
+    const std::string key =
+        open.empty() || open.back().path.empty() ? last_key : open.back().path + "." + last_key;
+    std::string m = e.what();
+    const auto bracket = m.find("] ");
+    if (bracket != std::string::npos) m = m.substr(bracket + 2);
+    throw InputError(file, key, "its value is out of range: " + m);
   } catch (const nlohmann::json::parse_error& e) {
     // what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
     std::string m = e.what();
@@ -455,7 +482,7 @@ Parameters read_pass(const ParameterSchema& schema, const std::string& file,
     if (ends_with(file, ".json"))
       read_json_scene(schema, prm, file, lenient);
     else {
-      if (!lenient) check_prm_lines(file);
+      check_prm_lines(schema, file, lenient);
       prm.parse_input(file, "", lenient, false);
     }
   } catch (const InputError&) {
