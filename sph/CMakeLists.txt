@@ -12,6 +12,7 @@ add_library(geohazard_sph
   probes.cc
   soil.cc
   soil_initial_state.cc
+  soil_law.cc
   soil_pore_flow.cc
   soil_unsaturated.cc
   soil_report.cc

@@ -1,6 +1,7 @@
 // The SPH soil module: scene keys, materials, the per-particle stress update and time step.
 // The initial state is in soil_initial_state.cc, the pair loops in soil_pairs.cc, the pore
-// flow in soil_pore_flow.cc and soil_unsaturated.cc, the run.json report in soil_report.cc.
+// flow in soil_pore_flow.cc and soil_unsaturated.cc, the run.json report in soil_report.cc,
+// the law behind each particle's update in soil_law.cc.
 #include "sph/soil.h"
 
 #include <algorithm>
@@ -185,36 +186,6 @@ SoilModule::PorePressure pore_rule(const std::string& mode) {
 }
 
 }  // namespace
-
-SoilLaw::SoilLaw(Model model, const materials::Elasticity& elasticity,
-                 const materials::Strength& strength, materials::DruckerPragerMatch match,
-                 const materials::InertialFriction& rheology)
-    : model_(model), elasticity_(elasticity) {
-  if (model == Model::drucker_prager) dp_.emplace(elasticity, strength, match, rheology);
-  if (model == Model::mohr_coulomb) mc_.emplace(elasticity, strength);
-}
-
-double SoilLaw::yield_function(const materials::Tensor2& sigma, double eps_p) const {
-  if (dp_) return dp_->yield_function(sigma, eps_p);
-  if (mc_) return mc_->yield_function(sigma, eps_p);
-  return -1;
-}
-
-double SoilLaw::yield_scale(const materials::Tensor2& sigma) const {
-  const double c = dp_ ? dp_->k_c(0) : mc_ ? mc_->strength().c0 : 0.0;
-  return std::abs(materials::trace(sigma)) + std::sqrt(materials::j2(sigma)) + c;
-}
-
-const char* SoilLaw::name(Model model) {
-  switch (model) {
-    case Model::elastic:
-      return "elastic";
-    case Model::mohr_coulomb:
-      return "mohr_coulomb";
-    default:
-      return "drucker_prager";
-  }
-}
 
 void SoilModule::declare_parameters(core::ParameterSchema& s) {
   s.add_real(section, "density", 2000, 1, 1e5, "kg/m3", "initial density rho_0 of the soil");

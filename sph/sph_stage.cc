@@ -1,7 +1,6 @@
 #include "sph/sph_stage.h"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -102,50 +101,6 @@ Environment read_environment(const core::Parameters& prm) {
   env.gravity[env.dim - 1] = -prm.real("sph.gravity");
   if (prm.has("geometry.particle_file")) env.particle_file = prm.text("geometry.particle_file");
   return env;
-}
-
-void SphStage::check_particle_memory() const {
-  // The particles the sources will fill, counted from their sizes before any is filled: the
-  // blocks and polygons on the lattice, the particle file, the wall lines' particles and the
-  // layers behind the walled tank faces.
-  const int dim = env_.dim;
-  const double dp = env_.dp, cell = std::pow(dp, dim);
-  double n = double(geometry_.file.size()) + double(geometry_.line_walls.size());
-  for (const Box& b : geometry_.fluid) {
-    double v = 1;
-    for (int d = 0; d < dim; ++d) v *= std::max(0.0, b.upper[d] - b.lower[d]);
-    n += v / cell;
-  }
-  for (const Polyline& p : geometry_.fluid_polygons) {
-    double a = 0;
-    for (std::size_t k = 0; k < p.points.size(); ++k) {
-      const Point2& u = p.points[k];
-      const Point2& w = p.points[(k + 1) % p.points.size()];
-      a += u[0] * w[1] - w[0] * u[1];
-    }
-    n += 0.5 * std::abs(a) / cell;
-  }
-  for (int face = 0; face < 2 * dim; ++face) {
-    if (!geometry_.walled[face]) continue;
-    double area = geometry_.wall_layers * dp;
-    for (int d = 0; d < dim; ++d)
-      if (d != face / 2) area *= geometry_.tank.upper[d] - geometry_.tank.lower[d];
-    n += area / cell;
-  }
-  // A floor on the bytes per particle: position, velocity and acceleration, mass, density and
-  // its rate and one more scalar, which every module holds (docs/performance.md measures 323
-  // for water with its neighbour lists). Only a scene that cannot fit even so is refused.
-  const double floor_bytes = 8.0 * (3 * dim + 4);
-  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-  if (n * floor_bytes > memory) {
-    std::ostringstream m;
-    m.precision(3);
-    m << "the scene's sources would fill about " << n << " particles at dp = " << dp
-      << " m, at least " << n * floor_bytes / 1e9 << " GB at " << floor_bytes
-      << " bytes each, more than this machine's " << memory / 1e9
-      << " GB of memory: a larger dp or smaller sources";
-    throw core::InputError(prm_.source_file(), "sph.dp", m.str());
-  }
 }
 
 SphStage::SphStage(const core::Parameters& prm) : prm_(prm) {

@@ -140,7 +140,7 @@ class SphStage {
   /// (sph/bodies.cc).
   void fill_bodies(const std::vector<std::string>& names);
   /// Refuses (InputError on sph.dp) sources whose particles cannot fit in the machine's memory
-  /// even at a floor of bytes per particle, before anything is filled.
+  /// even at a floor of bytes per particle, before anything is filled (sph/bodies.cc).
   void check_particle_memory() const;
   /// Creates the interactions of sph.interactions (all: every pair whose modules have one) and
   /// allocates the fields they need (sph/bodies.cc, as fill_bodies).
