@@ -16,7 +16,11 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(GEOHAZARD_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
+# The default binary runs on any x86-64 processor with AVX2 and FMA (x86-64-v3, Haswell and
+# later); GEOHAZARD_NATIVE=ON optimises for the build machine's processor instead. Either way the
+# binary checks at start that the processor has the instructions it was built for.
+option(GEOHAZARD_NATIVE "Optimise for the build machine's processor (-march=native)" OFF)
+set(GEOHAZARD_ARCH "x86-64-v3" CACHE STRING "-march of a build without GEOHAZARD_NATIVE")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -25,7 +29,7 @@ endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(VTK REQUIRED COMPONENTS IOXML CommonCore CommonDataModel)
+find_package(VTK REQUIRED COMPONENTS IOXML CommonCore CommonDataModel CommonMisc)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 CONFIG REQUIRED)

@@ -41,4 +41,10 @@ class NumericalError : public std::runtime_error {
   explicit NumericalError(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A library's exception text as one line for the user. deal.II's exceptions carry a block of
+/// lines (the source line and function of the library, the violated condition, "Additional
+/// information"): what is kept is the additional information (or the condition), prefixed
+/// "deal.II: ". Any other text has its line breaks and runs of blanks folded into single spaces.
+std::string one_line_message(const std::string& what);
+
 }  // namespace geohazard::core

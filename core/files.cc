@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -16,18 +18,26 @@ namespace geohazard::core {
 std::string temporary_name(const std::string& path) { return path + ".tmp"; }
 
 void commit_file(const std::string& temporary, const std::string& path) {
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + temporary + " to " + path);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());  // no temporary is left behind after an error
+    throw std::runtime_error("cannot rename " + temporary + " to " + path + ": " + reason);
+  }
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = temporary_name(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
     out << content;
     out.flush();
-    if (!out) throw std::runtime_error("write failed for " + tmp);
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      out.close();
+      std::remove(tmp.c_str());  // a full disk leaves the earlier file and no temporary
+      throw std::runtime_error("writing " + path + " failed: " + reason);
+    }
   }
   commit_file(tmp, path);
 }

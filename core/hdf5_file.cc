@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -85,7 +86,10 @@ Hdf5Writer::Hdf5Writer(const std::string& path) : path_(path) {
 }
 
 Hdf5Writer::~Hdf5Writer() {
-  if (file_ >= 0) H5Fclose(file_);  // left unrenamed: a failed write never replaces a good file
+  // Not closed: a failed write. It never replaces a good file, and its temporary goes.
+  if (file_ < 0) return;
+  H5Fclose(file_);
+  std::remove(temporary_name(path_).c_str());
 }
 
 void Hdf5Writer::write(const std::string& name, const std::vector<double>& data) {

@@ -9,6 +9,8 @@ namespace geohazard::core {
 
 class Log {
  public:
+  /// quiet: warnings only (`--quiet`); normal: and the informational lines; verbose: and
+  /// the details (`--verbose`).
   enum class Level { quiet = 0, normal = 1, verbose = 2 };
 
   static void set_level(Level level);

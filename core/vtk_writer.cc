@@ -2,6 +2,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -71,15 +72,20 @@ void write_vtp(const std::string& path, int dim, std::size_t n_points, const dou
     poly->GetPointData()->AddArray(array);
   }
 
-  const std::string tmp = temporary_name(path);
+  // VTK encodes the file into memory, and the one atomic write of core/files.cc puts it on
+  // disk: VTK's own file output does not notice a full disk, and its report of a failure is a
+  // block of lines naming its sources (the error below is one line, with VTK's error code).
   auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
-  writer->SetFileName(tmp.c_str());
+  writer->GlobalWarningDisplayOff();
+  writer->WriteToOutputStringOn();
   writer->SetInputData(poly);
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
-  commit_file(tmp, path);
+  if (writer->Write() != 1)
+    throw std::runtime_error("VTK could not encode " + path + " (" +
+                             vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()) + ")");
+  write_file_atomically(path, writer->GetOutputString());
 }
 
 void PvdCollection::add(double time, const std::string& relative_file) {

@@ -154,7 +154,15 @@ GmshMesh read_gmsh(const std::string& file, const std::string& key,
     gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
   });
   std::unordered_map<std::size_t, std::size_t> node_of_tag;
-  for (std::size_t i = 0; i < node_tags.size(); ++i) node_of_tag[node_tags[i]] = i;
+  for (std::size_t i = 0; i < node_tags.size(); ++i) {
+    node_of_tag[node_tags[i]] = i;
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(coords[3 * i + d]))
+        throw core::InputError(file, key,
+                               "node " + std::to_string(node_tags[i]) + " has the " + "xyz"[d] +
+                                   " coordinate " + std::to_string(coords[3 * i + d]) +
+                                   ", not a finite number");
+  }
   std::vector<long> vertex_of_node(node_tags.size(), -1);
   auto vertex = [&](std::size_t tag) -> unsigned {
     const std::size_t n = node_of_tag.at(tag);

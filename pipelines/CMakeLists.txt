@@ -48,6 +48,7 @@ add_library(geohazard_pipelines
   verify/base_shear.cc
   verify/column_collapse.cc
   element_test.cc
+  data_dir.cc
   verify/geostatic.cc
   verify/slope_stability.cc
   verify/seepage_cases.cc
@@ -64,9 +65,24 @@ target_link_libraries(geohazard_pipelines PUBLIC geohazard_sph geohazard_fem_ini
 
 add_executable(geohazard main.cc)
 geohazard_target_options(geohazard)
-target_compile_definitions(geohazard PRIVATE GEOHAZARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(geohazard PRIVATE geohazard_pipelines CLI11::CLI11)
 # The Henry reference's dense Eigen decompositions stay inside the executable (see the note on
 # transport_flow.cc in sph/CMakeLists.txt: libgmsh defines the same instantiations).
 set_source_files_properties(verify/henry.cc PROPERTIES COMPILE_OPTIONS
   "-fvisibility=hidden;-fvisibility-inlines-hidden")
+
+# `cmake --install build [--prefix P]`: P/bin/geohazard with its example scenes, meshes, plotting
+# scripts and docs under P/share/geohazard, where an installed binary looks for them
+# (pipelines/data_dir.cc); the scenes keep their relative paths to the meshes.
+include(GNUInstallDirs)
+install(TARGETS geohazard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(GEOHAZARD_SHARE ${CMAKE_INSTALL_DATADIR}/geohazard)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines/scenes DESTINATION ${GEOHAZARD_SHARE}/pipelines)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/meshes/sites ${PROJECT_SOURCE_DIR}/meshes/verification
+        DESTINATION ${GEOHAZARD_SHARE}/meshes)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_run.py
+              ${PROJECT_SOURCE_DIR}/scripts/plot_verification.py
+              ${PROJECT_SOURCE_DIR}/scripts/plot_element_test.py
+        DESTINATION ${GEOHAZARD_SHARE}/scripts)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${GEOHAZARD_SHARE})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${GEOHAZARD_SHARE})

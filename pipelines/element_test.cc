@@ -11,11 +11,9 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/log.h"
+#include "pipelines/data_dir.h"
 #include "pipelines/verify/case_runner.h"
 
-#ifndef GEOHAZARD_SOURCE_DIR
-#define GEOHAZARD_SOURCE_DIR "."
-#endif
 #ifndef GEOHAZARD_PYTHON
 #define GEOHAZARD_PYTHON "python3"
 #endif
@@ -395,7 +393,7 @@ int run_element_test(const ElementTestOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   core::write_file_atomically(dir + "run.json", manifest.dump(2) + "\n");
   if (o.plots) {
-    const std::string script = std::string(GEOHAZARD_SOURCE_DIR) + "/scripts/plot_element_test.py";
+    const std::string script = data_dir() + "/scripts/plot_element_test.py";
     const char* env_python = std::getenv("GEOHAZARD_PYTHON");
     const std::string python = env_python ? env_python : GEOHAZARD_PYTHON;
     const std::string cmd = python + " \"" + script + "\" \"" + o.output_dir + "\"";

@@ -7,13 +7,10 @@
 #include "core/log.h"
 #include "fem_init/fem_stage.h"
 #include "meshes/profile_mesh.h"
+#include "pipelines/data_dir.h"
 #include "pipelines/element_test.h"
 #include "pipelines/scene.h"
 #include "pipelines/verify/verification.h"
-
-#ifndef GEOHAZARD_SOURCE_DIR
-#define GEOHAZARD_SOURCE_DIR "."
-#endif
 
 using namespace geohazard;
 
@@ -40,7 +37,7 @@ int main(int argc, char** argv) {
                   "that state was made from must not have changed")
       ->check(CLI::IsMember({"coupling", "sph"}));
   run->add_flag("--overwrite", overwrite, "replace the contents of a non-empty output directory");
-  run->add_flag("--quiet,-q", quiet, "no progress line");
+  run->add_flag("--quiet,-q", quiet, "no progress line and no log lines but warnings and errors");
   run->add_flag("--no-plots", no_plots, "no PNG plots of the runout and the deposit");
   run->add_flag("--verbose,-v", verbose, "detail lines (Newton iterations of the FEM stage)");
 
@@ -85,6 +82,20 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   mesh->add_flag("--overwrite", mesh_options.overwrite, "replace an existing .geo / .msh");
 
+  // An unknown first word is named with the commands there are (CLI11 alone would only say
+  // that a command is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: unknown command '" << argv[1] << "' (the commands: " << names << ")\n";
+      return core::exit_bad_input;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,9 +109,9 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      if (quiet) core::Log::set_level(core::Log::Level::normal);
+      if (quiet) core::Log::set_level(core::Log::Level::quiet);
       if (verbose) core::Log::set_level(core::Log::Level::verbose);
-      pipelines::Scene scene(scene_file, overrides);
+      pipelines::Scene scene(pipelines::resolve_scene(scene_file), overrides);
       pipelines::RunOptions options;
       options.output_dir = output;
       options.restart_file = restart;
@@ -112,7 +123,7 @@ int main(int argc, char** argv) {
       return scene.run(options);
     }
     if (*check) {
-      pipelines::Scene scene(scene_file, overrides);
+      pipelines::Scene scene(pipelines::resolve_scene(scene_file), overrides);
       std::cout << scene.describe() << "scene is valid\n";
       return core::exit_ok;
     }
@@ -134,7 +145,7 @@ int main(int argc, char** argv) {
       if (!output.empty()) options.output_dir = output;
       options.threads = threads;
       options.plots = !no_plots;
-      options.scenes_dir = std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes";
+      options.scenes_dir = pipelines::data_dir() + "/pipelines/scenes";
       // A case that misses its target: status 4 (the table and the log say by how much).
       return pipelines::run_verification(case_name, options) == 0 ? core::exit_ok
                                                                   : core::exit_target_missed;
@@ -150,8 +161,9 @@ int main(int argc, char** argv) {
                  "larger sph.dp or a smaller domain)\n";
     return core::exit_numerical;
   } catch (const std::exception& e) {
-    // Not the input's fault as far as the checks know: a failure of the run, with its message.
-    std::cerr << "error: " << e.what() << '\n';
+    // Not the input's fault as far as the checks know: a failure of the run, with its message
+    // (a library's as one line).
+    std::cerr << "error: " << core::one_line_message(e.what()) << '\n';
     return core::exit_numerical;
   }
   return core::exit_ok;

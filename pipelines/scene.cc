@@ -6,11 +6,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/clock.h"
+#include "core/cpu_check.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/hash.h"
@@ -25,7 +26,6 @@
 #include "sph/module.h"
 #include "sph/soil.h"
 #include "sph/sph_stage.h"
-
 
 namespace fs = std::filesystem;
 
@@ -339,6 +339,11 @@ int Scene::run(const RunOptions& options) {
   manifest["scene"] = name();
   manifest["scene_file"] = prm_.source_file();
   manifest["git_revision"] = git_revision();
+  {
+    char features[256];
+    core::missing_cpu_features(core::build_cpu_features, 0u, features, sizeof features);
+    manifest["instruction set"] = features;  // what the build may use (GEOHAZARD_ARCH)
+  }
   manifest["threads"] = omp_get_max_threads();
   manifest["scene_file sha256"] = core::sha256_file(prm_.source_file());
   manifest["restart_from"] = options.restart_file;

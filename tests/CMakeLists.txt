@@ -8,8 +8,15 @@ target_link_libraries(geohazard_unit_tests PRIVATE geohazard_pipelines GTest::gt
 # io_test reads the written .vtp files back with VTK's own reader.
 target_link_libraries(geohazard_unit_tests PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS geohazard_unit_tests MODULES ${VTK_LIBRARIES})
+if(GEOHAZARD_NATIVE)
+  set(build_arch native)
+else()
+  set(build_arch ${GEOHAZARD_ARCH})
+endif()
 target_compile_definitions(geohazard_unit_tests PRIVATE
   GEOHAZARD_BINARY="$<TARGET_FILE:geohazard>"
+  GEOHAZARD_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  GEOHAZARD_BUILD_ARCH="${build_arch}"
   GEOHAZARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GEOHAZARD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(geohazard_unit_tests geohazard)

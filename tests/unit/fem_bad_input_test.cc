@@ -27,20 +27,26 @@ struct FemBadCase {
 void PrintTo(const FemBadCase& c, std::ostream* os) { *os << c.name; }
 
 const std::vector<FemBadCase> cases = {
-    {"unknown_material_group", "fem_unknown_material_group.prm",
+    {"unknown_material_group",
+     "fem_unknown_material_group.prm",
      {"fem.materials", "no physical surface 'sand'", "k0_column.geo", "'soil'"}},
-    {"unknown_boundary_group", "fem_unknown_boundary_group.prm",
+    {"unknown_boundary_group",
+     "fem_unknown_boundary_group.prm",
      {"fem.boundaries", "'bottom'", "k0_column.geo", "'base'"}},
     {"missing_mesh", "fem_missing_mesh.prm", {"fem.mesh", "fem_nothere.geo", "not found"}},
     {"broken_mesh", "fem_broken_mesh.prm", {"fem.mesh", "fem_broken.geo", "line 3", "syntax"}},
     {"inverted_cell", "fem_inverted_cell.prm", {"fem.mesh", "fem_inverted.msh", "inverted"}},
-    {"unmeshed_region", "fem_unmeshed_region.prm",
+    {"unmeshed_region",
+     "fem_unmeshed_region.prm",
      {"fem.mesh", "fem_unmeshed.geo", "surface 2", "unmeshed region"}},
+    {"nan_coordinate",
+     "fem_nan_coordinate.prm",
+     {"fem.mesh", "fem_nan_coordinate.msh", "node 2", "x coordinate nan"}},
     {"triangles", "fem_triangles.prm", {"fem.mesh", "fem_triangles.msh", "quadrilaterals"}},
-    {"unknown_property", "fem_unknown_property.prm",
-     {"fem.materials", "unknown property 'Ee'"}},
+    {"unknown_property", "fem_unknown_property.prm", {"fem.materials", "unknown property 'Ee'"}},
     {"unknown_support", "fem_unknown_support.prm", {"fem.boundaries", "'clamped'"}},
-    {"material_without_properties", "fem_material_without_properties.prm",
+    {"material_without_properties",
+     "fem_material_without_properties.prm",
      {"fem.materials", "'clay'", "no properties"}},
 };
 

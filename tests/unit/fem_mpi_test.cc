@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -20,15 +21,16 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json run_with_ranks(int ranks, const fs::path& root, const std::string& scene,
-                              const std::string& settings) {
-  const fs::path out = root / ("np" + std::to_string(ranks));
+                              const std::string& settings, const std::string& log_flag = "--quiet",
+                              const std::string& name = "") {
+  const fs::path out = root / (name.empty() ? "np" + std::to_string(ranks) : name);
   fs::remove_all(out);
   // CI runs as root; more ranks than cores need --oversubscribe.
   const std::string cmd =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np " +
       std::to_string(ranks) + " '" + GEOHAZARD_BINARY + "' run '" + GEOHAZARD_SOURCE_DIR +
-      "/pipelines/scenes/" + scene + "' --quiet --output '" + out.string() + "' " + settings +
-      " > '" + (root / "log.txt").string() + "' 2>&1";
+      "/pipelines/scenes/" + scene + "' " + log_flag + " --output '" + out.string() + "' " +
+      settings + " > '" + (root / "log.txt").string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
   std::ifstream in(out / "run.json");
@@ -53,6 +55,11 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
   ASSERT_FALSE(two.is_null());
   EXPECT_EQ(one["mpi ranks"], 1);
   EXPECT_EQ(two["mpi ranks"], 2);
+  // Quiet, neither rank printed a log line.
+  std::ifstream quiet_log(root / "log.txt");
+  const std::string quiet((std::istreambuf_iterator<char>(quiet_log)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_EQ(quiet.find("ParaView files"), std::string::npos) << quiet;
   EXPECT_EQ(one["cells"], two["cells"]);
   EXPECT_EQ(one["displacement dofs"], two["displacement dofs"]);
   const double scale_stress = std::abs(one["integral stress_eff_yy [Pa m^2]"].get<double>());
@@ -83,6 +90,15 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
   for (std::size_t i = 0; i < s1.stress_eff.size(); ++i)
     worst = std::max(worst, std::abs(s1.stress_eff[i] - s2.stress_eff[i]));
   EXPECT_LE(worst, 1e-8 * scale_stress / one["area [m^2]"].get<double>());
+  // Not quiet, only rank 0 prints: each log line once.
+  run_with_ranks(2, root, column, settings, "", "np2-log");
+  std::ifstream log(root / "log.txt");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  std::size_t lines = 0;
+  for (auto at = text.find("ParaView files"); at != std::string::npos;
+       at = text.find("ParaView files", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 1u) << text;
   std::error_code ec;
   fs::remove_all(root, ec);
 }

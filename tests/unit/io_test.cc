@@ -131,6 +131,7 @@ TEST(Hdf5, FileAppearsUnderItsNameOnlyAtClose) {
     w.write("mass", std::vector<double>{9});
   }
   EXPECT_EQ(Hdf5Reader(path).read_real("mass"), (std::vector<double>{1, 2, 3}));
+  EXPECT_FALSE(fs::exists(temporary_name(path))) << "a failed write left its temporary behind";
 }
 
 TEST(Hdf5, ReaderRejectsFilesThatAreNotHdf5) {
@@ -274,6 +275,52 @@ TEST(VtkWriter, EmptyPointSetIsAValidFile) {
   const std::string path = test_dir() + "/empty.vtp";
   write_vtp(path, 2, 0, nullptr, {{"pressure [Pa]", 1, nullptr, nullptr}});
   EXPECT_EQ(read_vtp(path)->GetNumberOfPoints(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A full disk: the temporary of a write is a link to /dev/full, which fails every write with
+// ENOSPC. The error names the file and the reason on one line, the file written before is intact
+// and no temporary is left behind.
+
+static bool no_entry(const std::string& path) { return !fs::exists(fs::symlink_status(path)); }
+
+TEST(FullDisk, AnAtomicWriteKeepsTheEarlierFileAndLeavesNoTemporary) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string path = test_dir() + "/run.json";
+  write_file_atomically(path, "complete\n");
+  fs::create_symlink("/dev/full", temporary_name(path));
+  try {
+    write_file_atomically(path, std::string(1 << 16, 'x'));
+    ADD_FAILURE() << "a write to a full disk did not fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("No space left on device"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  ASSERT_FALSE(fs::is_symlink(path)) << "the file was replaced by its failed temporary";
+  EXPECT_EQ(read_text(path), "complete\n");
+  EXPECT_TRUE(no_entry(temporary_name(path)));
+}
+
+TEST(FullDisk, AParticleFileKeepsTheEarlierFileAndLeavesNoTemporary) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string path = test_dir() + "/particles.vtp";
+  const std::vector<double> x(3 * 2000, 0.5), p(2000, 1.0);
+  write_vtp(path, 3, 2000, x.data(), {{"pressure [Pa]", 1, p.data(), nullptr}});
+  const std::string before = read_text(path);
+  fs::create_symlink("/dev/full", temporary_name(path));
+  try {
+    write_vtp(path, 3, 2000, x.data(), {{"pressure [Pa]", 1, p.data(), nullptr}});
+    ADD_FAILURE() << "a write to a full disk did not fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("No space left on device"), std::string::npos) << m;
+  }
+  ASSERT_FALSE(fs::is_symlink(path)) << "the file was replaced by its failed temporary";
+  EXPECT_EQ(read_text(path), before);
+  EXPECT_TRUE(no_entry(temporary_name(path)));
 }
 
 TEST(PvdCollection, WriteReadTruncate) {

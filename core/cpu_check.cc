@@ -1,0 +1,73 @@
+// Compiled for the baseline x86-64 (core/CMakeLists.txt): it must run on any processor.
+#include "core/cpu_check.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace geohazard::core {
+
+namespace {
+struct Named {
+  unsigned bit;
+  const char* name;
+};
+constexpr Named names[] = {
+    {cpu_sse4_2, "sse4.2"},     {cpu_popcnt, "popcnt"},     {cpu_avx, "avx"},
+    {cpu_avx2, "avx2"},         {cpu_fma, "fma"},           {cpu_bmi, "bmi"},
+    {cpu_bmi2, "bmi2"},         {cpu_avx512f, "avx512f"},   {cpu_avx512dq, "avx512dq"},
+    {cpu_avx512cd, "avx512cd"}, {cpu_avx512bw, "avx512bw"}, {cpu_avx512vl, "avx512vl"}};
+}  // namespace
+
+unsigned host_cpu_features() {
+  unsigned f = 0;
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("sse4.2")) f |= cpu_sse4_2;
+  if (__builtin_cpu_supports("popcnt")) f |= cpu_popcnt;
+  if (__builtin_cpu_supports("avx")) f |= cpu_avx;
+  if (__builtin_cpu_supports("avx2")) f |= cpu_avx2;
+  if (__builtin_cpu_supports("fma")) f |= cpu_fma;
+  if (__builtin_cpu_supports("bmi")) f |= cpu_bmi;
+  if (__builtin_cpu_supports("bmi2")) f |= cpu_bmi2;
+  if (__builtin_cpu_supports("avx512f")) f |= cpu_avx512f;
+  if (__builtin_cpu_supports("avx512dq")) f |= cpu_avx512dq;
+  if (__builtin_cpu_supports("avx512cd")) f |= cpu_avx512cd;
+  if (__builtin_cpu_supports("avx512bw")) f |= cpu_avx512bw;
+  if (__builtin_cpu_supports("avx512vl")) f |= cpu_avx512vl;
+#endif
+  return f;
+}
+
+int missing_cpu_features(unsigned required, unsigned present, char* out, std::size_t size) {
+  int missing = 0;
+  std::size_t used = 0;
+  if (size > 0) out[0] = '\0';
+  for (const Named& n : names) {
+    if (!(required & n.bit) || (present & n.bit)) continue;
+    if (used < size) {
+      const int w = std::snprintf(out + used, size - used, "%s%s", missing ? ", " : "", n.name);
+      if (w > 0) used += static_cast<std::size_t>(w);
+    }
+    ++missing;
+  }
+  return missing;
+}
+
+namespace {
+/// Before every other static initialiser of the program: exit 2 on a processor that lacks an
+/// instruction the build may use.
+__attribute__((constructor(101))) void check_processor() {
+  char missing[256];
+  if (missing_cpu_features(build_cpu_features, host_cpu_features(), missing, sizeof missing) == 0)
+    return;
+  std::fprintf(stderr,
+               "error: this processor lacks instructions this geohazard binary was compiled to "
+               "use (%s); rebuild it on this machine with -DGEOHAZARD_NATIVE=ON, or with "
+               "-DGEOHAZARD_ARCH set to a level it has (e.g. x86-64-v2)\n",
+               missing);
+  _exit(2);
+}
+}  // namespace
+
+}  // namespace geohazard::core
