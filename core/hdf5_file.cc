@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -31,8 +32,17 @@ void write_dataset(hid_t file, const std::string& name, const std::vector<T>& da
   // Names with '/' ("cells/vertices") create their groups.
   const hid_t links = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(links, 1);
-  const hid_t set = H5Dcreate2(file, name.c_str(), native_type<T>(), space, links,
-                               H5P_DEFAULT, H5P_DEFAULT);
+  // Every chunk carries HDF5's Fletcher-32 checksum, which each read verifies: a damaged file
+  // (a checkpoint cut short or corrupted on disk) is an error, never silently wrong data.
+  const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
+  if (!data.empty()) {
+    const hsize_t chunk[1] = {std::min<hsize_t>(data.size(), hsize_t(1) << 18)};
+    H5Pset_chunk(create, 1, chunk);
+    H5Pset_fletcher32(create);
+  }
+  const hid_t set =
+      H5Dcreate2(file, name.c_str(), native_type<T>(), space, links, create, H5P_DEFAULT);
+  H5Pclose(create);
   H5Pclose(links);
   herr_t status = -1;
   if (set >= 0)
@@ -52,9 +62,19 @@ std::vector<T> read_dataset(hid_t file, const std::string& name, const std::stri
   std::vector<T> data(dims[0]);
   const herr_t status =
       H5Dread(set, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  const hid_t create = H5Dget_create_plist(set);
+  unsigned flags = 0, config = 0;
+  std::size_t n_values = 0;
+  const bool checksummed = H5Pget_filter_by_id2(create, H5Z_FILTER_FLETCHER32, &flags, &n_values,
+                                                nullptr, 0, nullptr, &config) >= 0;
+  H5Pclose(create);
   H5Sclose(space);
   H5Dclose(set);
-  if (status < 0) throw InputError(path, name, "cannot read dataset");
+  if (status < 0)
+    throw InputError(path, name,
+                     checksummed ? "cannot read dataset: its checksum does not match its data "
+                                   "(the file is damaged)"
+                                 : "cannot read dataset (the file is damaged)");
   return data;
 }
 

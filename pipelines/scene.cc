@@ -346,7 +346,9 @@ int Scene::run(const RunOptions& options) {
   }
   manifest["threads"] = omp_get_max_threads();
   manifest["scene_file sha256"] = core::sha256_file(prm_.source_file());
-  manifest["restart_from"] = options.restart_file;
+  // The checkpoint read: the one named, or the earlier one a damaged checkpoint gave way to.
+  const std::string restart_file = restart && sph_ ? sph_->restored_from() : options.restart_file;
+  manifest["restart_from"] = restart_file;
   if (!from.empty()) manifest["rerun from"] = from;
   // Only the sections the scene uses: a water scene lists no FEM or soil keys.
   manifest["parameters"] =
@@ -422,10 +424,10 @@ int Scene::run(const RunOptions& options) {
     nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
     if (!prm_.text("geometry.particle_file").empty())
       inputs.push_back(file_record(prm_.text("geometry.particle_file"), dir));
-    if (restart) inputs.push_back(file_record(options.restart_file, dir));
+    if (restart) inputs.push_back(file_record(restart_file, dir));
     stage["inputs"] = inputs;
     try {
-      const sph::StageResult r = sph_->run(dir, options.restart_file);
+      const sph::StageResult r = sph_->run(dir, restart_file);
       runout_line = r.runout;
       stage["status"] = r.termination;
       stage["steps"] = r.steps;

@@ -1,5 +1,10 @@
 #include "sph/checkpoint.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
 #include "core/error.h"
 #include "core/hdf5_file.h"
 
@@ -112,6 +117,35 @@ LoopState read_checkpoint(const std::string& path,
   // Checkpoints written before the wall guard hold no count.
   loop.n_put_back = in.has_attribute("n_put_back") ? in.int_attribute("n_put_back") : 0;
   return loop;
+}
+
+namespace {
+/// The step of a file named checkpoint_NNNNNNNN.h5, or -1.
+long long checkpoint_step(const std::string& file_name) {
+  long long step = -1;
+  char tail = 0;
+  if (std::sscanf(file_name.c_str(), "checkpoint_%lld.h%c", &step, &tail) != 2 || tail != '5' ||
+      file_name.size() != std::string("checkpoint_.h5").size() + 8)
+    return -1;
+  return step;
+}
+}  // namespace
+
+std::vector<std::string> earlier_checkpoints(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const long long step = checkpoint_step(p.filename().string());
+  std::vector<std::pair<long long, std::string>> found;
+  std::error_code ec;
+  if (step >= 0)
+    for (const auto& e : fs::directory_iterator(p.has_parent_path() ? p.parent_path() : ".", ec)) {
+      const long long s = checkpoint_step(e.path().filename().string());
+      if (s >= 0 && s < step) found.emplace_back(s, e.path().string());
+    }
+  std::sort(found.rbegin(), found.rend());
+  std::vector<std::string> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
 }
 
 }  // namespace geohazard::sph

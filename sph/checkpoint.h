@@ -39,4 +39,8 @@ LoopState read_checkpoint(const std::string& path,
                           const std::vector<std::pair<std::string, ParticleSet*>>& bodies);
 LoopState read_checkpoint(const std::string& path, ParticleSet& particles);
 
+/// The checkpoints of the same run written before path (state/checkpoint_NNNNNNNN.h5 with a
+/// smaller step, in the same folder), newest first; none when path is not named like one.
+std::vector<std::string> earlier_checkpoints(const std::string& path);
+
 }  // namespace geohazard::sph

@@ -1,8 +1,11 @@
 #include "sph/probes.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/parameters.h"
@@ -144,11 +147,16 @@ Probes::Probes(const core::Parameters& prm, const Environment& env, const TankGe
       l.a[d] = t[d];
       l.b[d] = t[dim + d];
     }
-    l.n = static_cast<int>(t[2 * dim]);
-    if (l.n < 2 || t[2 * dim] != l.n)
-      throw core::InputError(file, "probes.lines", "the sample count n must be an integer >= 2");
+    const double n = t[2 * dim];
+    if (!(n >= 2 && n <= 1e9) || n != std::floor(n)) {
+      std::ostringstream m;
+      m << "the sample count n must be an integer from 2 to 1e9, not " << n;
+      throw core::InputError(file, "probes.lines", m.str());
+    }
+    l.n = static_cast<int>(n);
     lines_.push_back(l);
   }
+  check_memory(prm);
   for (const auto& t : prm.tuples("probes.volumes")) {
     if (static_cast<int>(t.size()) != 2 * dim)
       throw core::InputError(file, "probes.volumes",
@@ -179,6 +187,28 @@ Probes::Probes(const core::Parameters& prm, const Environment& env, const TankGe
     for (int f = 0; f < 2 * dim; ++f)
       if (geometry.walled[f]) wall_faces_.push_back(f);
   geometry_ = geometry;
+}
+
+void Probes::check_memory(const core::Parameters& prm) const {
+  // The series are kept in memory until they are written (core/time_series.h): a row of every
+  // line's samples per interval, each sample its position and the fields' components. Refused
+  // before anything is allocated when that cannot fit (an interval of 0 samples every step and
+  // is counted as one row, a floor).
+  const int dim = env_.dim;
+  double values = 2 + dim;
+  for (Field f : fields_) values += field_info(f).components == 0 ? dim : field_info(f).components;
+  double samples = 0;
+  for (const Line& l : lines_) samples += l.n;
+  const double rows = interval_ > 0 ? std::floor(prm.real("sph.end_time") / interval_) + 1 : 1;
+  const double bytes = 8 * values * samples * rows;
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (bytes <= memory) return;
+  std::ostringstream m;
+  m.precision(3);
+  m << "the probe lines' " << samples << " samples over " << rows << " sampling times would "
+    << "hold " << bytes / 1e9 << " GB in memory, more than this machine's " << memory / 1e9
+    << " GB: fewer samples or a longer probes.interval";
+  throw core::InputError(prm.source_file(), "probes.lines", m.str());
 }
 
 bool Probes::empty() const {

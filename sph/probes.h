@@ -48,6 +48,9 @@ class Probes {
                                   const CellGrid& grid) const;
 
  private:
+  /// Throws InputError when the probe series could not fit in the machine's memory.
+  void check_memory(const core::Parameters& prm) const;
+
   Environment env_;
   std::vector<Field> fields_;
   std::vector<std::array<double, 3>> points_;

@@ -204,7 +204,25 @@ void SphStage::notify_observer() {
 void SphStage::restore(const std::string& checkpoint_file) {
   std::vector<std::pair<std::string, ParticleSet*>> sets;
   for (auto& b : bodies_) sets.emplace_back(sets.empty() ? "" : b.name, &b.particles);
-  loop_ = read_checkpoint(checkpoint_file, sets);
+  try {
+    loop_ = read_checkpoint(checkpoint_file, sets);
+    restored_from_ = checkpoint_file;
+  } catch (const core::InputError& damaged) {
+    // A damaged checkpoint (cut short by a crash, or failing its checksums): the run continues
+    // from the newest earlier one of the same series that reads, with a warning naming both.
+    for (const std::string& earlier : earlier_checkpoints(checkpoint_file)) {
+      try {
+        loop_ = read_checkpoint(earlier, sets);
+      } catch (const core::InputError&) {
+        continue;
+      }
+      restored_from_ = earlier;
+      core::Log::warning("checkpoint " + checkpoint_file + " cannot be used (" + damaged.what() +
+                         "); the run continues from the one before it, " + earlier);
+      break;
+    }
+    if (restored_from_.empty()) throw;
+  }
   restored_ = true;
 }
 

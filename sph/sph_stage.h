@@ -60,7 +60,11 @@ class SphStage {
   /// Reads a checkpoint into the stage so that the next run() continues from it; called before
   /// the output directory is touched, so a broken checkpoint leaves nothing behind. Throws
   /// InputError naming the file.
+  /// A damaged checkpoint of a series (state/checkpoint_NNNNNNNN.h5) gives way to the newest
+  /// earlier one that reads, with a warning naming both.
   void restore(const std::string& checkpoint_file);
+  /// The checkpoint restore() read (empty before).
+  const std::string& restored_from() const { return restored_from_; }
 
   std::vector<std::string> modules() const;
   std::vector<std::string> fields() const;
@@ -163,6 +167,7 @@ class SphStage {
   bool progress_ = true;
   bool dt_warned_ = false;
   bool restored_ = false;
+  std::string restored_from_;
   int threads_used_ = 1;
   long min_per_thread_ = 2000;
 

@@ -236,7 +236,14 @@ const std::vector<BadCase> cases = {
     scene("probe_point_wrong_coordinates", "probe_point_wrong_coordinates.prm",
           {"probes.points", "2 coordinates"}),
     scene("probe_line_fractional_count", "probe_line_fractional_count.prm",
-          {"probes.lines", "integer >= 2"}),
+          {"probes.lines", "an integer from 2 to 1e9, not 2.5"}),
+    scene("probe_line_count_overflows", "probe_line_fractional_count.prm",
+          {"probes.lines", "an integer from 2 to 1e9, not 4e+09"})
+        .with_args({"--set", "probes.lines=0.5, 0, 0.5, 1, 4e9"}),
+    // 1e9 samples on each of 200 sampling times: 6.4e12 bytes, refused before the run.
+    scene("probe_samples_exceed_memory", "probe_line_fractional_count.prm",
+          {"probes.lines", "1e+09 samples over 201 sampling times", "GB in memory"})
+        .with_args({"--set", "probes.lines=0.5, 0, 0.5, 1, 1e9", "--set", "sph.end_time=2"}),
     scene("probe_volume_inverted", "probe_volume_inverted.prm", {"probes.volumes", "upper corner"}),
     scene("probe_gauge_outside_tank", "probe_gauge_outside_tank.prm",
           {"probes.gauges", "outside the tank"}),

@@ -50,9 +50,12 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
       "--set fem.refinements=2 --set fem.pore_pressure.model=hydrostatic --set "
       "fem.pore_pressure.water_table=6.3";
   const nlohmann::json one = run_with_ranks(1, root, column, settings);
+  const nlohmann::json three = run_with_ranks(3, root, column, settings);
   const nlohmann::json two = run_with_ranks(2, root, column, settings);
   ASSERT_FALSE(one.is_null());
   ASSERT_FALSE(two.is_null());
+  ASSERT_FALSE(three.is_null());
+  EXPECT_EQ(three["mpi ranks"], 3);
   EXPECT_EQ(one["mpi ranks"], 1);
   EXPECT_EQ(two["mpi ranks"], 2);
   // Quiet, neither rank printed a log line.
@@ -68,11 +71,13 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
                           "integral stress_eff_zz [Pa m^2]", "integral stress_eff_xy [Pa m^2]",
                           "integral pore_pressure [Pa m^2]", "area [m^2]"}) {
     const double a = one[key].get<double>(), b = two[key].get<double>();
+    const double c = three[key].get<double>();
     // Shear integrates to zero: compare it against the vertical stress scale.
     const double scale = std::string(key).find("xy") != std::string::npos
                              ? scale_stress
                              : std::max(std::abs(a), 1e-300);
     EXPECT_LE(std::abs(a - b), 1e-8 * scale) << key << ": " << a << " (1 rank) vs " << b;
+    EXPECT_LE(std::abs(a - c), 1e-8 * scale) << key << ": " << a << " (1 rank) vs " << c << " (3)";
   }
   // Each rank wrote its own piece of the field output.
   EXPECT_TRUE(fs::exists(root / "np2" / "fem" / "fem_0000.0.vtu"));
@@ -81,15 +86,18 @@ TEST(FemMpi, TwoRanksGiveTheFieldsOfOne) {
   // The hand-off file lists the cells in the same order whatever the partition, with the same
   // values to the solver tolerance.
   const auto s1 = geohazard::fem_init::read_fem_state((root / "np1" / "fem" / "fem_state.h5").string());
-  const auto s2 = geohazard::fem_init::read_fem_state((root / "np2" / "fem" / "fem_state.h5").string());
-  ASSERT_EQ(s1.n_cells, s2.n_cells);
-  EXPECT_EQ(s1.vertices, s2.vertices);
-  EXPECT_EQ(s1.xy, s2.xy);
-  ASSERT_EQ(s1.stress_eff.size(), s2.stress_eff.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < s1.stress_eff.size(); ++i)
-    worst = std::max(worst, std::abs(s1.stress_eff[i] - s2.stress_eff[i]));
-  EXPECT_LE(worst, 1e-8 * scale_stress / one["area [m^2]"].get<double>());
+  for (const char* ranks : {"np2", "np3"}) {
+    const auto s2 =
+        geohazard::fem_init::read_fem_state((root / ranks / "fem" / "fem_state.h5").string());
+    ASSERT_EQ(s1.n_cells, s2.n_cells) << ranks;
+    EXPECT_EQ(s1.vertices, s2.vertices) << ranks;
+    EXPECT_EQ(s1.xy, s2.xy) << ranks;
+    ASSERT_EQ(s1.stress_eff.size(), s2.stress_eff.size()) << ranks;
+    double worst = 0;
+    for (std::size_t i = 0; i < s1.stress_eff.size(); ++i)
+      worst = std::max(worst, std::abs(s1.stress_eff[i] - s2.stress_eff[i]));
+    EXPECT_LE(worst, 1e-8 * scale_stress / one["area [m^2]"].get<double>()) << ranks;
+  }
   // Not quiet, only rank 0 prints: each log line once.
   run_with_ranks(2, root, column, settings, "", "np2-log");
   std::ifstream log(root / "log.txt");

@@ -134,6 +134,34 @@ TEST(Hdf5, FileAppearsUnderItsNameOnlyAtClose) {
   EXPECT_FALSE(fs::exists(temporary_name(path))) << "a failed write left its temporary behind";
 }
 
+TEST(Hdf5, ACorruptedDatasetFailsItsChecksumWithAMessageNamingIt) {
+  const std::string path = test_dir() + "/checkpoint.h5";
+  // A pattern that occurs once in the file: the dataset's raw data.
+  std::vector<double> values(4096);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = 1234.5678 + 1e-3 * double(i);
+  {
+    Hdf5Writer w(path);
+    w.write("position", values);
+    w.write("mass", std::vector<double>(100, 0.25));
+    w.close();
+  }
+  ASSERT_EQ(Hdf5Reader(path).read_real("position"), values);
+  // Flip one bit in the middle of the data, as a bad disk block would.
+  std::string bytes = read_text(path);
+  const double probe = values[2000];
+  const std::string pattern(reinterpret_cast<const char*>(&probe), sizeof probe);
+  const auto at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 3] = static_cast<char>(bytes[at + 3] ^ 0x10);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string m = input_error_message([&] { Hdf5Reader(path).read_real("position"); });
+  EXPECT_NE(m.find(path), std::string::npos) << m;
+  EXPECT_NE(m.find("position"), std::string::npos) << m;
+  EXPECT_NE(m.find("checksum"), std::string::npos) << m;
+  // The other dataset is intact and still reads.
+  EXPECT_EQ(Hdf5Reader(path).read_real("mass"), std::vector<double>(100, 0.25));
+}
+
 TEST(Hdf5, ReaderRejectsFilesThatAreNotHdf5) {
   const std::string dir = test_dir();
   const std::string text = dir + "/not.h5";
