@@ -12,29 +12,19 @@ struct Named {
   unsigned bit;
   const char* name;
 };
-constexpr Named names[] = {
-    {cpu_sse4_2, "sse4.2"},     {cpu_popcnt, "popcnt"},     {cpu_avx, "avx"},
-    {cpu_avx2, "avx2"},         {cpu_fma, "fma"},           {cpu_bmi, "bmi"},
-    {cpu_bmi2, "bmi2"},         {cpu_avx512f, "avx512f"},   {cpu_avx512dq, "avx512dq"},
-    {cpu_avx512cd, "avx512cd"}, {cpu_avx512bw, "avx512bw"}, {cpu_avx512vl, "avx512vl"}};
+#define GEOHAZARD_CPU_NAMED(id, name) {cpu_##id, name},
+constexpr Named names[] = {GEOHAZARD_CPU_FEATURES(GEOHAZARD_CPU_NAMED)};
+#undef GEOHAZARD_CPU_NAMED
 }  // namespace
 
 unsigned host_cpu_features() {
   unsigned f = 0;
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("sse4.2")) f |= cpu_sse4_2;
-  if (__builtin_cpu_supports("popcnt")) f |= cpu_popcnt;
-  if (__builtin_cpu_supports("avx")) f |= cpu_avx;
-  if (__builtin_cpu_supports("avx2")) f |= cpu_avx2;
-  if (__builtin_cpu_supports("fma")) f |= cpu_fma;
-  if (__builtin_cpu_supports("bmi")) f |= cpu_bmi;
-  if (__builtin_cpu_supports("bmi2")) f |= cpu_bmi2;
-  if (__builtin_cpu_supports("avx512f")) f |= cpu_avx512f;
-  if (__builtin_cpu_supports("avx512dq")) f |= cpu_avx512dq;
-  if (__builtin_cpu_supports("avx512cd")) f |= cpu_avx512cd;
-  if (__builtin_cpu_supports("avx512bw")) f |= cpu_avx512bw;
-  if (__builtin_cpu_supports("avx512vl")) f |= cpu_avx512vl;
+#define GEOHAZARD_CPU_TEST(id, name) \
+  if (__builtin_cpu_supports(name)) f |= cpu_##id;
+  GEOHAZARD_CPU_FEATURES(GEOHAZARD_CPU_TEST)
+#undef GEOHAZARD_CPU_TEST
 #endif
   return f;
 }

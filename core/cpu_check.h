@@ -12,20 +12,25 @@
 
 namespace geohazard::core {
 
-/// The instruction-set extensions the check knows, as bits.
+/// The instruction-set extensions the check knows: (identifier, name of __builtin_cpu_supports),
+/// one list for the bits, the names and the processor's test.
+#define GEOHAZARD_CPU_FEATURES(X)                                                               \
+  X(sse4_2, "sse4.2")                                                                           \
+  X(popcnt, "popcnt") X(avx, "avx") X(avx2, "avx2") X(fma, "fma") X(bmi, "bmi") X(bmi2, "bmi2") \
+      X(avx512f, "avx512f") X(avx512dq, "avx512dq") X(avx512cd, "avx512cd")                     \
+          X(avx512bw, "avx512bw") X(avx512vl, "avx512vl")
+
+namespace cpu_bit {
+#define GEOHAZARD_CPU_INDEX(id, name) id,
+enum Index : unsigned { GEOHAZARD_CPU_FEATURES(GEOHAZARD_CPU_INDEX) count };
+#undef GEOHAZARD_CPU_INDEX
+}  // namespace cpu_bit
+
+/// The extensions as bits.
 enum CpuFeature : unsigned {
-  cpu_sse4_2 = 1u << 0,
-  cpu_popcnt = 1u << 1,
-  cpu_avx = 1u << 2,
-  cpu_avx2 = 1u << 3,
-  cpu_fma = 1u << 4,
-  cpu_bmi = 1u << 5,
-  cpu_bmi2 = 1u << 6,
-  cpu_avx512f = 1u << 7,
-  cpu_avx512dq = 1u << 8,
-  cpu_avx512cd = 1u << 9,
-  cpu_avx512bw = 1u << 10,
-  cpu_avx512vl = 1u << 11,
+#define GEOHAZARD_CPU_BIT(id, name) cpu_##id = 1u << cpu_bit::id,
+  GEOHAZARD_CPU_FEATURES(GEOHAZARD_CPU_BIT)
+#undef GEOHAZARD_CPU_BIT
 };
 
 /// The extensions this binary was compiled to use (core/cpu_features.cc).

@@ -435,6 +435,31 @@ std::string profile_geo(const Profile& profile, double mesh_size, const std::str
   return ProfileGeometry(profile).geo(mesh_size, source, surface_algorithm);
 }
 
+void check_mesh_memory(const Profile& profile, double mesh_size) {
+  // The model's area under the ground surface (trapezoids between the surface's points, level
+  // beyond its ends) over the cell area gives the cells gmsh would make; at a floor of 1 kB a
+  // cell (gmsh's own storage while it meshes; the FEM stage needs several times more), a size
+  // that cannot fit is refused before gmsh starts.
+  std::vector<double> xs = {profile.left, profile.right};
+  for (const auto& q : profile.surface.points)
+    if (q[0] > profile.left && q[0] < profile.right) xs.push_back(q[0]);
+  std::sort(xs.begin(), xs.end());
+  double area = 0;
+  for (std::size_t k = 0; k + 1 < xs.size(); ++k)
+    area += 0.5 * (xs[k + 1] - xs[k]) *
+            (profile.surface.z(xs[k]) + profile.surface.z(xs[k + 1]) - 2 * profile.base);
+  const double cells = area / (mesh_size * mesh_size), floor_bytes = 1e3;
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (cells * floor_bytes <= memory) return;
+  std::ostringstream m;
+  m.precision(3);
+  m << "a mesh size of " << mesh_size << " m makes about " << cells << " cells of the " << area
+    << " m2 profile, at least " << cells * floor_bytes / 1e9
+    << " GB at 1 kB a cell, more than this machine's " << memory / 1e9
+    << " GB of memory: a larger mesh size";
+  throw core::InputError(profile.file, "mesh_size", m.str());
+}
+
 ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions& options) {
   const Profile profile = read_profile(csv);
   ProfileMeshSummary s;
@@ -442,6 +467,7 @@ ProfileMeshSummary mesh_profile(const std::string& csv, const ProfileMeshOptions
   s.mesh_size = options.mesh_size > 0 ? options.mesh_size : profile.mesh_size;
   if (s.mesh_size <= 0)
     throw core::InputError(csv, "", "no mesh size: add '# mesh_size = H' or pass --size H");
+  check_mesh_memory(profile, s.mesh_size);
   s.geo =
       options.output.empty() ? fs::path(csv).replace_extension(".geo").string() : options.output;
   if (fs::path(s.geo).extension() != ".geo")

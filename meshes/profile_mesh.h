@@ -48,6 +48,10 @@ struct ProfileMeshSummary {
   std::vector<std::string> interfaces;                ///< physical curves inside the domain
 };
 
+/// Throws InputError when a profile meshed at mesh_size [m] could not fit in this machine's
+/// memory (estimated from the profile's area before gmsh starts).
+void check_mesh_memory(const Profile& profile, double mesh_size);
+
 /// Reads the profile CSV, writes the `.geo` and its quadrilateral `.msh` (through temporary
 /// names, renamed once both are complete) and reads the `.msh` back with read_gmsh. Throws
 /// core::InputError for a bad CSV (naming the line), a missing mesh size, an output that is not

@@ -373,6 +373,23 @@ TEST(MeshProfile, ExistingOutputIsKeptWithoutOverwrite) {
   EXPECT_EQ(n, 3u);
 }
 
+TEST(MeshProfile, AMeshSizeThatCannotFitIsRefusedBeforeGmshStarts) {
+  // The dumpsite's 415 m x 65 m profile at 1 mm: about 2e10 cells, far past any memory.
+  const auto dir = scratch("too-fine");
+  fs::copy_file(sites + "/msw_dumpsite.csv", dir / "site.csv");
+  meshes::ProfileMeshOptions options;
+  options.mesh_size = 1e-3;
+  const std::string msg =
+      input_error_message([&] { meshes::mesh_profile((dir / "site.csv").string(), options); });
+  for (const char* s : {"site.csv", "mesh_size", "e+10 cells", "GB of memory"})
+    EXPECT_NE(msg.find(s), std::string::npos) << "missing '" << s << "' in: " << msg;
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.is_regular_file();
+  EXPECT_EQ(n, 1u) << "something besides the CSV was written";
+  // Its own size (2 m) is accepted by the estimate.
+  EXPECT_NO_THROW(meshes::check_mesh_memory(meshes::read_profile((dir / "site.csv").string()), 2));
+}
+
 namespace {
 
 struct CliRun {
