@@ -15,8 +15,9 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "meshes/gmsh_session.h"
+#include "core/machine.h"
 #include "meshes/gmsh_reader.h"
+#include "meshes/gmsh_session.h"
 
 namespace geohazard::meshes {
 
@@ -449,7 +450,7 @@ void check_mesh_memory(const Profile& profile, double mesh_size) {
     area += 0.5 * (xs[k + 1] - xs[k]) *
             (profile.surface.z(xs[k]) + profile.surface.z(xs[k + 1]) - 2 * profile.base);
   const double cells = area / (mesh_size * mesh_size), floor_bytes = 1e3;
-  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  const double memory = core::physical_memory_bytes();
   if (cells * floor_bytes <= memory) return;
   std::ostringstream m;
   m.precision(3);

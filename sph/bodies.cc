@@ -1,12 +1,11 @@
 // The bodies of an SPH scene: filling them from the geometry and pairing them through their
 // interactions (docs/design.md, "Bodies and the water:soil interaction").
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/machine.h"
 #include "sph/sph_stage.h"
 
 namespace geohazard::sph {
@@ -43,7 +42,7 @@ void SphStage::check_particle_memory() const {
   // its rate and one more scalar, which every module holds (docs/performance.md measures 323
   // for water with its neighbour lists). Only a scene that cannot fit even so is refused.
   const double floor_bytes = 8.0 * (3 * dim + 4);
-  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  const double memory = core::physical_memory_bytes();
   if (n * floor_bytes > memory) {
     std::ostringstream m;
     m.precision(3);

@@ -1,13 +1,12 @@
 #include "sph/probes.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/machine.h"
 #include "core/parameters.h"
 #include "sph/kernels.h"
 
@@ -201,7 +200,7 @@ void Probes::check_memory(const core::Parameters& prm) const {
   for (const Line& l : lines_) samples += l.n;
   const double rows = interval_ > 0 ? std::floor(prm.real("sph.end_time") / interval_) + 1 : 1;
   const double bytes = 8 * values * samples * rows;
-  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  const double memory = core::physical_memory_bytes();
   if (bytes <= memory) return;
   std::ostringstream m;
   m.precision(3);
