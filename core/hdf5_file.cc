@@ -62,12 +62,16 @@ std::vector<T> read_dataset(hid_t file, const std::string& name, const std::stri
   std::vector<T> data(dims[0]);
   const herr_t status =
       H5Dread(set, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  const hid_t create = H5Dget_create_plist(set);
-  unsigned flags = 0, config = 0;
-  std::size_t n_values = 0;
-  const bool checksummed = H5Pget_filter_by_id2(create, H5Z_FILTER_FLETCHER32, &flags, &n_values,
-                                                nullptr, 0, nullptr, &config) >= 0;
-  H5Pclose(create);
+  // Only a failed read asks whether the dataset carries a checksum, for the message.
+  bool checksummed = false;
+  if (status < 0) {
+    const hid_t create = H5Dget_create_plist(set);
+    unsigned flags = 0, config = 0;
+    std::size_t n_values = 0;
+    checksummed = H5Pget_filter_by_id2(create, H5Z_FILTER_FLETCHER32, &flags, &n_values, nullptr, 0,
+                                       nullptr, &config) >= 0;
+    H5Pclose(create);
+  }
   H5Sclose(space);
   H5Dclose(set);
   if (status < 0)
