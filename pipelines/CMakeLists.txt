@@ -38,6 +38,7 @@ add_library(geohazard_pipelines
   verify/charny_sph.cc
   verify/ogata_banks.cc
   verify/henry.cc
+  verify/convection_onset.cc
   verify/point_source.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc

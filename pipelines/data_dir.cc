@@ -28,7 +28,10 @@ const std::string& data_dir() {
 
 std::string resolve_scene(const std::string& name) {
   std::error_code ec;
-  if (name.empty() || fs::exists(name, ec) || fs::path(name).has_parent_path()) return name;
+  // A file of that name here is the scene; a directory is not (a run's output is often named
+  // after its scene), so the example of the name is taken over it.
+  if (name.empty() || fs::is_regular_file(name, ec) || fs::path(name).has_parent_path())
+    return name;
   const fs::path examples = fs::path(data_dir()) / "pipelines" / "scenes";
   for (const fs::path& p : {examples / name, examples / (name + ".prm")})
     if (fs::is_regular_file(p, ec)) {

@@ -26,6 +26,8 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
   henry-isochlors.csv, henry-open-sea-isochlors.csv
                                      -> the same .png (the 0.25, 0.5, 0.75 isochlors of the finest
                                         level against the Fourier-Galerkin solution)
+  convection-onset.csv               -> convection-onset-error.png (the growth and the decay
+                                        rate's error against run time)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -65,7 +67,8 @@ KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.
                 "fem-charny.csv", "fem-kozeny.csv", "k0-column-profile.csv",
                 "column-collapse.csv", "column-collapse-rough-separation.csv",
                 "column-collapse-mu-i.csv",
-                "ogata-banks-profile.csv", "henry-isochlors.csv", "henry-open-sea-isochlors.csv"}
+                "ogata-banks-profile.csv", "henry-isochlors.csv", "henry-open-sea-isochlors.csv",
+                "convection-onset.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
@@ -642,6 +645,34 @@ def plot_generic(directory, path):
     save(fig, directory, name + "-error.png")
 
 
+def plot_convection_onset(directory):
+    t = read(directory, "convection-onset.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/convection_onset.cc): Ra / Ra_c, level, dp, ..., wall [s], ...,
+    # the error relative to the rate's scale 2 pi^2 D / H^2.
+    k_ra, k_dp, k_wall = 0, t.find("dp"), t.find("wall [s]")
+    k_err = t.find("error (")
+    fig, ax = error_axes("Onset of convection: growth rate of the first mode",
+                         "|sigma - sigma_exact| / (2 pi^2 D / H^2)", relative=False)
+    walls, errs = [], []
+    for factor, label in ((2.0, "Ra = 2 Ra_c (grows)"), (0.5, "Ra = Ra_c / 2 (decays)")):
+        rows = np.isclose(t.col(k_ra), factor)
+        wall, err = t.col(k_wall)[rows], t.col(k_err)[rows]
+        ok = usable(wall, err)
+        if not ok.any():
+            continue
+        order = np.argsort(wall[ok])
+        line, = ax.plot(wall[ok][order], err[ok][order], "o-", label=label)
+        label_points(ax, wall[ok], err[ok], t.col(k_dp)[rows][ok], line.get_color())
+        walls.extend(wall[ok])
+        errs.extend(err[ok])
+    if walls:
+        pad_limits(ax, np.array(walls), np.array(errs), relative=False)
+    ax.legend(fontsize=8)
+    save(fig, directory, "convection-onset-error.png")
+
+
 def plot_ogata_banks_profile(directory):
     t = read(directory, "ogata-banks-profile.csv")
     if t is None:
@@ -707,6 +738,7 @@ def main(argv):
     plot_column_collapse(directory, "column-collapse-mu-i", ", mu(I) rheology")
     plot_terzaghi(directory)
     plot_ogata_banks_profile(directory)
+    plot_convection_onset(directory)
     plot_henry_isochlors(directory, "henry-isochlors",
                          "Henry problem (b = 0.1), finest level")
     plot_henry_isochlors(directory, "henry-open-sea-isochlors",

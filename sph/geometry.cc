@@ -316,7 +316,8 @@ void declare_geometry_parameters(core::ParameterSchema& s) {
              "writes one): dataset position (dim values per particle [m]), and optionally "
              "material (integer index), velocity [m/s], pressure [Pa] (water: its density "
              "follows), mass [kg] (default rho_0 dp^dim) and stress (6 per particle, xx, yy, zz, "
-             "xy, yz, xz [Pa], read by the soil with initial_stress = file)");
+             "xy, yz, xz [Pa], read by the soil with initial_stress = file) or concentration (c / "
+             "c_0, read by the transport module)");
   s.add_real(section, "open_margin", 0.5, 0, 100, "-",
              "the domain extends past each open tank face by this fraction of the tank size "
              "there; particles leaving the domain are removed");

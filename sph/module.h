@@ -61,6 +61,9 @@ class Module {
   virtual std::vector<Field> fields() const = 0;
   /// Sets the initial state of the module's particles (e.g. density from a hydrostatic pressure).
   virtual void initialize(ParticleSet& particles) = 0;
+  /// The time t [s] at the start of the step that follows (and at the start of the run or the
+  /// restart): for boundary values that follow a time series.
+  virtual void set_time(double /*t*/) {}
   /// Rates of the configuration variables (density; later stress) from the current positions
   /// and the half-step velocities: the first pass of a step.
   virtual void configuration_rates(ParticleSet& particles, const NeighbourList& neighbours) = 0;

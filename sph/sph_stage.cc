@@ -351,6 +351,7 @@ void SphStage::advance(double dt) {
   loop_.n_removed += static_cast<std::int64_t>(removed);
   removals_.add(removed, loop_.step + 1, loop_.time + dt);
   t = omp_get_wtime();
+  for (auto& b : bodies_) b.module->set_time(loop_.time);
   for (auto& b : bodies_) b.module->configuration_rates(b.particles, b.neighbours);
   for (auto& q : pairs_)
     q.interaction->configuration_rates(bodies_[q.a].particles, bodies_[q.b].particles, q.lists);
@@ -639,6 +640,7 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
                     b.particles.data(Field::initial_position));
     }
     for (auto& q : pairs_) q.interaction->initialize(bodies_[q.a].particles, bodies_[q.b].particles);
+    for (auto& b : bodies_) b.module->set_time(0);
     sort_and_search();
     compute_forces();
     loop_ = LoopState{};

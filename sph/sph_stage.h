@@ -92,6 +92,8 @@ class SphStage {
   /// states of one run without reading files back or stopping it, which would change the step
   /// sequence. Times already passed when run() starts (a restart) are skipped.
   void observe(std::vector<double> times, Observer observer);
+  /// The time the run has reached [s] (an observer's state is at this time).
+  double time() const { return loop_.time; }
 
  private:
   void setup_output(const std::string& output_dir, bool restart);

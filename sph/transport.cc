@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/hdf5_file.h"
 #include "core/parameters.h"
 #include "sph/wall_image.h"
 
@@ -40,7 +41,9 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
   s.add_real(section, "decay_rate", 0, 0, 1e6, "1/s",
              "first-order decay lambda of the dissolved and the sorbed solute");
   s.add_real(section, "initial_concentration", 0, 0, 1e12, "-",
-             "concentration c / c_0 of the medium at t = 0");
+             "concentration c / c_0 of the medium at t = 0; the particles of "
+             "geometry.particle_file take its dataset 'concentration' when it has one (within "
+             "[0, 1] when the density or viscosity follows c)");
   s.add_real(section, "plume_concentration", 0.5, 1e-12, 1e12, "-",
              "C_p of summary.csv's plume columns: the area of the medium where c >= C_p and "
              "the bounds in x and y of its particles (the toe of a saltwater wedge is its "
@@ -72,12 +75,15 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
              "(freshwater head H [m] on the wall surface), 'x0, y0, x1, y1: sea Z' (sea water of "
              "c = c_0 standing to the level Z [m]: hydrostatic below it) or 'x0, y0, x1, y1: "
              "inflow Q' (Q [m/s] into the medium across the wall surface, with the concentration "
-             "of the boundaries box its walls lie in, 0 in none); other walls are impermeable");
+             "of the boundaries box its walls lie in, 0 in none); other walls are impermeable. "
+             "H, Z or Q may be a time series 'H0 @ t0, H1 @ t1, ...' [s], linear between its "
+             "points (two at one time make a step): a tide, a lowered inland head");
   s.add_text(section, "boundaries", "",
              "';'-separated boxes of wall particles at a concentration, 'x0, y0, x1, y1: fixed C' "
              "(c = C on the wall surface, inflow brings C) or 'x0, y0, x1, y1: open C' (inflow "
              "brings C, outflow leaves with the resident c, no dispersion across); walls in no "
-             "box are impermeable");
+             "box are impermeable. C may be a time series 'C0 @ t0, C1 @ t1, ...' [s], linear "
+             "between its points (two at one time make a step)");
 }
 
 TransportModule::TransportModule(const core::Parameters& prm, const Environment& env)
@@ -114,6 +120,10 @@ TransportModule::TransportModule(const core::Parameters& prm, const Environment&
   q_uniform_ = {q[0][0], q[0][1]};
   read_boxes(prm);
   read_flow(prm);
+  if (c_initial_ > c_max())
+    throw core::InputError(file, "sph.transport.initial_concentration",
+                           "above 1 (c_0), where the density and viscosity laws end (they are "
+                           "linear between c = 0 and c = c_0)");
   const double eta2 = 0.01 * env_.h * env_.h;
   with_kernel(env_, [&](const auto& kernel) {
     if constexpr (std::decay_t<decltype(kernel)>::dimension == 2) {
@@ -138,8 +148,10 @@ TransportModule::TransportModule(const core::Parameters& prm, const Environment&
 
 void TransportModule::read_boxes(const core::Parameters& prm) {
   for (const auto& w : read_wall_boxes(prm, "sph.transport.boundaries", env_.dim, {"fixed", "open"},
-                                       "C", "the concentration c / c_0")) {
-    if (w.value < 0)
+                                       "C", "the concentration c / c_0", true)) {
+    bool negative = w.value < 0;
+    for (const auto& p : w.series) negative = negative || p[1] < 0;
+    if (negative)
       throw core::InputError(prm.source_file(), "sph.transport.boundaries",
                              "a concentration below 0 in box " + std::to_string(boxes_.size() + 1));
     Box b{};
@@ -169,11 +181,57 @@ std::vector<Field> TransportModule::fields() const {
   return f;
 }
 
+std::vector<double> TransportModule::file_concentration(const ParticleSet& ps) const {
+  const std::string& path = env_.particle_file;
+  if (path.empty()) return {};
+  const core::Hdf5Reader in(path);
+  if (!in.has("concentration")) return {};
+  const std::vector<double> c = in.read_real("concentration");
+  // The file's particles are the first of the fill, in file order: ids 0 to n - 1.
+  const std::size_t n = in.read_real("position").size() / 2;
+  if (c.size() != n) {
+    std::ostringstream m;
+    m << "holds " << c.size() << " values for the file's " << n << " particles";
+    throw core::InputError(path, "concentration", m.str());
+  }
+  const double largest = c_max();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(c[k] >= 0 && c[k] <= largest)) {
+      std::ostringstream m;
+      m << "particle " << k << " has c = " << c[k] << ", outside the scene's range [0, " << largest
+        << "]"
+        << (largest == 1 ? " (the density and viscosity laws of sph.transport are linear "
+                           "between c = 0 and c = c_0)"
+                         : "");
+      throw core::InputError(path, "concentration", m.str());
+    }
+  std::vector<double> out(ps.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto id = static_cast<std::size_t>(ps.id()[i]);
+    if (ps.kind()[i] != Kind::fluid || id >= n) continue;
+    out[i] = c[id];
+    ++found;
+  }
+  if (found != n)
+    throw core::InputError(path, "concentration",
+                           "the file's particles belong to another body than the transport's "
+                           "(the file fills the first module of sph.modules)");
+  return out;
+}
+
+double TransportModule::c_max() const {
+  return rho_s_ != rho_f_ || mu_s_ != mu0_ ? 1.0 : std::numeric_limits<double>::infinity();
+}
+
 void TransportModule::initialize(ParticleSet& ps) {
   double* c = ps.data(Field::concentration);
   double* q = ps.data(Field::darcy_flux);
+  const std::vector<double> from_file = file_concentration(ps);
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    c[i] = ps.kind()[i] == Kind::fluid ? c_initial_ : 0.0;
+    c[i] = ps.kind()[i] != Kind::fluid                       ? 0.0
+           : !from_file.empty() && !std::isnan(from_file[i]) ? from_file[i]
+                                                             : c_initial_;
     for (int d = 0; d < 2; ++d) q[2 * i + d] = q_uniform_[d];
   }
   initial_solute_ = solute(ps);
@@ -186,6 +244,7 @@ void TransportModule::check_particles(const ParticleSet& ps) const {
   check_wall_boxes_hold_walls(head_boxes_, ps, source_file_, "sph.transport.heads",
                               "would hold no head");
   source_particles(ps);  // each source near the medium
+  file_concentration(ps);  // the particle file's c within the scene's range
   if (flow_ == Flow::darcy) return;
   // A uniform flow must run along every impermeable wall: its mirror keeps q.
   const double qn = std::hypot(q_uniform_[0], q_uniform_[1]);
@@ -566,6 +625,15 @@ void TransportModule::interact(ParticleSet& ps, const NeighbourList& nl) {
 
 double TransportModule::stable_time_step(const ParticleSet&) const { return limit_; }
 
+void TransportModule::set_time(double t) {
+  time_ = t;
+  for (std::size_t k = 0; k < wall_boxes_.size(); ++k) {
+    wall_boxes_[k].set_time(t);
+    boxes_[k].c = wall_boxes_[k].value;
+  }
+  for (auto& b : head_boxes_) b.set_time(t);
+}
+
 double TransportModule::solute(const ParticleSet& ps) const {
   const double* c = ps.data(Field::concentration);
   const double* m = ps.data(Field::mass);
@@ -589,11 +657,17 @@ std::size_t TransportModule::bytes() const {
 }
 
 nlohmann::json TransportModule::report() const {
+  // A box's value, or its time series as [t, value] points.
+  auto value = [](const WallBox& w) {
+    return w.series.empty() ? nlohmann::json(w.value) : nlohmann::json(w.series);
+  };
   nlohmann::json boxes = nlohmann::json::array();
-  for (const auto& b : boxes_)
+  for (std::size_t k = 0; k < boxes_.size(); ++k) {
+    const Box& b = boxes_[k];
     boxes.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}},
                      {"kind", b.kind == BoxKind::fixed ? "fixed" : "open"},
-                     {"concentration", b.c}});
+                     {"concentration", value(wall_boxes_[k])}});
+  }
   nlohmann::json r = {
       {"model",
        "advection-dispersion with linear sorption and first-order decay in a fixed "
@@ -622,7 +696,7 @@ nlohmann::json TransportModule::report() const {
   } else {
     nlohmann::json heads = nlohmann::json::array();
     for (const auto& b : head_boxes_)
-      heads.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}}, {b.word, b.value}});
+      heads.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}}, {b.word, value(b)}});
     r["hydraulic conductivity K_0 [m/s]"] = K0_;
     r["specific storage S_s [1/m]"] = Ss_;
     r["density rho_0, rho_s [kg/m3]"] = {rho_f_, rho_s_};

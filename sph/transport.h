@@ -59,6 +59,7 @@ class TransportModule : public Module {
   void prepare(ParticleSet&, const NeighbourList&) override {}
   void interact(ParticleSet& particles, const NeighbourList& neighbours) override;
   double stable_time_step(const ParticleSet& particles) const override;
+  void set_time(double t) override;
   nlohmann::json report() const override;
   double speed_limit() const override { return 1e300; }
   std::size_t bytes() const override;
@@ -96,6 +97,13 @@ class TransportModule : public Module {
   };
   void read_boxes(const core::Parameters& prm);
   void read_flow(const core::Parameters& prm);
+  /// The concentration of each particle from the dataset 'concentration' of the particle file
+  /// (NaN for the particles the file does not hold), empty without one; throws InputError
+  /// naming the file, the dataset and the particle for a value outside [0, c_max()].
+  std::vector<double> file_concentration(const ParticleSet& ps) const;
+  /// The largest concentration the scene allows: 1 (c_0) when the density or the viscosity
+  /// follows c (their laws are linear over [0, c_0]), unbounded otherwise.
+  double c_max() const;
   /// The medium's particle nearest each point source; throws InputError when none lies within
   /// one spacing.
   std::vector<long> source_particles(const ParticleSet& ps) const;
@@ -126,7 +134,10 @@ class TransportModule : public Module {
   std::vector<double> source_;          ///< water an inflow box brings to each particle [m3/s]
   std::vector<double> source_c_;        ///< with its solute [m3/s x c]
   long flow_solves_ = 0, factorizations_ = 0;
-  bool flow_varies_ = false;  ///< the density or the viscosity follows c: a solve every step
+  bool flow_varies_ = false;  ///< the density, the viscosity or a head varies: a solve every step
+  double time_ = 0;           ///< the step's start [s] (set_time)
+  bool heads_vary_ = false;   ///< a head box follows a time series
+  std::vector<std::int32_t> factored_head_box_;  ///< head_box_ of the factored matrix
   /// The factors of the head equations (Eigen::SparseLU, kept while the matrix is the same).
   std::unique_ptr<FlowSolver> solver_;
   int factored_n_ = -1;

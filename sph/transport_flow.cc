@@ -9,8 +9,12 @@
 // C_ij the Laplacian's pair weight, kappa_ij the harmonic mean of K_0 mu_0 / mu. The same Q_ij
 // carry the solute (sph/transport.cc), so the flow the solute sees is divergence-free on the
 // particles (a uniform c stays uniform whatever the flow). Walls:
-// - impermeable: a wall lends its image's phi = h + rho_r z (the piezometric head in uniform
-//   water), so that each pair with a wall is cancelled by its mirror twin and no water crosses;
+// - impermeable: the pair of i with a wall is the pair of i with the wall's image j',
+//   Q = C_ij kappa_i [(h_i - h_j') + rho_r,ij' (z_i - z_j')] (the wall lends the head of the
+//   image continued hydrostatically to its own place), so that each pair with a wall is
+//   cancelled by its mirror twin and no water crosses, and a water at rest stays at rest
+//   however its density is layered (lending the image's phi = h + rho_r z instead, the
+//   piezometric head of uniform water, drives a flow along a wall across the layers);
 // - head H: h = H on the wall surface (the wall lends 2 H - h_image);
 // - sea Z: sea water of c = 1 standing to the level Z: h = z + (rho_s / rho_0) (Z - z) on the
 //   wall surface below Z (impermeable above);
@@ -42,7 +46,9 @@ void TransportModule::read_flow(const core::Parameters& prm) {
   head_boxes_ =
       read_wall_boxes(prm, "sph.transport.heads", env_.dim, {"head", "sea", "inflow"}, "H",
                       "the head [m] (head), the sea level [m] (sea) or the inflow "
-                      "[m/s] (inflow)");
+                      "[m/s] (inflow)",
+                      true);
+  for (const auto& b : head_boxes_) heads_vary_ = heads_vary_ || !b.series.empty();
   if (flow_ == Flow::darcy) {
     bool fixes_head = false;
     for (const auto& b : head_boxes_) fixes_head = fixes_head || b.word != "inflow";
@@ -70,6 +76,10 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
   const double g = std::hypot(env_.gravity[0], env_.gravity[1]);
   // The upward unit vector: z = x . up.
   const double up[2] = {g > 0 ? -env_.gravity[0] / g : 0.0, g > 0 ? -env_.gravity[1] / g : 1.0};
+  // The boundary values of the step: at its end for the implicit transient head, at its start
+  // for a steady one (with the concentration the step starts from).
+  const bool transient = dt > 0 && Ss_ > 0 && !head_.empty();
+  for (auto& b : head_boxes_) b.set_time(transient ? time_ + dt : time_);
   const double beta = rho_s_ / rho_f_ - 1;
   auto rho_r = [&](double conc) { return beta * conc; };
   auto kappa = [&](double conc) { return K0_ * mu0_ / (mu0_ + (mu_s_ - mu0_) * conc); };
@@ -92,19 +102,15 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
   int N = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (kind[i] == Kind::fluid) unknown[i] = N++;
-  // Each wall's box among the heads, its concentration and its image's c and rho_r z.
+  // Each wall's box among the heads, its concentration and its image's c.
   head_box_.assign(n, -1);
-  std::vector<double> wall_c(n, 0.0), image_phi_buoyancy(n, 0.0), image_c(n, 0.0);
+  std::vector<double> wall_c(n, 0.0), image_c(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::wall) continue;
-    double ci = 0, bz = 0;
-    for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k) {
-      const std::uint32_t j = image_other_[k];
-      ci += image_weight_[k] * c[j];
-      bz += image_weight_[k] * rho_r(c[j]) * z_of(&x[2 * j]);
-    }
+    double ci = 0;
+    for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k)
+      ci += image_weight_[k] * c[image_other_[k]];
     image_c[i] = ci;
-    image_phi_buoyancy[i] = bz;
     const int tb = wall_box_[i];
     wall_c[i] = tb >= 0 ? boxes_[tb].c : ci;
     double b[2];
@@ -141,11 +147,11 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
   // The equations: sum_j Q_ij + S_s V_i (h_i - h_i^old) / dt = source_i. The matrix follows c
   // only through the viscosity (and the storage through dt): with mu_s = mu_0 and the same dt
   // its factors are kept, and a step assembles and solves with new buoyancy only.
+  // A sea level that moves changes which walls are wet, and with them the matrix.
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N);
-  const bool transient = dt > 0 && Ss_ > 0 && !head_.empty();
-  const bool same =
-      solver_ && factored_n_ == N && mu_s_ == mu0_ && factored_dt_ == (transient ? dt : 0);
+  const bool same = solver_ && factored_n_ == N && mu_s_ == mu0_ &&
+                    factored_dt_ == (transient ? dt : 0) && factored_head_box_ == head_box_;
   auto add = [&](int r, int col, double v) {
     if (!same) triplets.emplace_back(r, col, v);
   };
@@ -175,12 +181,12 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
           add(row, unknown[image_other_[k]], w * image_weight_[k]);
         rhs[row] += w * 2 * Hs - w * 0.5 * (ri + rho_r(wall_c[j])) * (zi - zj);
       } else {
-        // Impermeable (or an inflow box): phi_i - phi_image with phi = h + rho_r z.
+        // Impermeable (or an inflow box): the pair of i with the image j'.
         const double w = conduct_[e] * ki;
         diagonal += w;
         for (std::uint32_t k = image_first_[j]; k < image_first_[j + 1]; ++k)
           add(row, unknown[image_other_[k]], -w * image_weight_[k]);
-        rhs[row] -= w * (ri * zi - image_phi_buoyancy[j]);
+        rhs[row] -= w * 0.5 * (ri + rho_r(image_c[j])) * (zi - z_of(&image[2 * j]));
         if (hb >= 0 && box_weight[hb] > 0) {
           const double inflow =
               head_boxes_[hb].value * box_length[hb] * conduct_[e] / box_weight[hb];
@@ -207,6 +213,7 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
                                  solver_->lastErrorMessage() + ")");
     factored_n_ = N;
     factored_dt_ = transient ? dt : 0;
+    factored_head_box_ = head_box_;
     ++factorizations_;
   }
   const Eigen::VectorXd h = solver_->solve(rhs);
@@ -237,8 +244,9 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
           Q = conductance(e, ki, kappa(wall_c[j])) *
               (head_[i] - hj + 0.5 * (ri + rho_r(wall_c[j])) * (zi - zj));
         } else {
-          hj = himg + (image_phi_buoyancy[j] - rho_r(image_c[j]) * zj);
-          Q = conduct_[e] * ki * (head_[i] + ri * zi - himg - image_phi_buoyancy[j]);
+          const double zimg = z_of(&image[2 * j]), rbar = 0.5 * (ri + rho_r(image_c[j]));
+          hj = himg + rbar * (zimg - zj);
+          Q = conduct_[e] * ki * (head_[i] - himg + rbar * (zi - zimg));
         }
       }
       advect_[e] = Q;
@@ -251,7 +259,7 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
     qf[2 * i + 1] = -ki * (hy + ri * up[1]);
   }
   ++flow_solves_;
-  flow_varies_ = rho_s_ != rho_f_ || mu_s_ != mu0_;
+  flow_varies_ = rho_s_ != rho_f_ || mu_s_ != mu0_ || heads_vary_;
 }
 
 }  // namespace geohazard::sph

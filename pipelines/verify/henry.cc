@@ -324,55 +324,51 @@ WedgeState wedge_state(const sph::ParticleSet& ps, double dp, double L) {
 }  // namespace
 
 WedgeLevel run_wedge_level(const VerifyOptions& options, int level) {
-  namespace fs = std::filesystem;
   const double dp = 0.1 / std::pow(2.0, level);
   const std::string scene_file = options.scenes_dir + "/henry.prm";
   const double heads[2] = {1.036, 1.030};
-  auto overrides = [&](int k, double end) {
-    std::ostringstream h;
-    h.precision(17);
-    h << "sph.transport.heads=-1, -1, 0.00001, 2: head " << heads[k]
-      << "; 1.99999, -1, 3, 2: sea 1";
-    return std::vector<std::string>{setting("sph.dp", dp), h.str(), setting("sph.end_time", end),
-                                    "output.checkpoint_wall_seconds=1e9",
-                                    "output.visual_interval=0"};
-  };
   const Scene probe(scene_file, {});
   const double T = probe.parameters().real("sph.end_time");
   const double L = probe.parameters().tuples("geometry.tank")[0][2];
+  // The inland head as given: one value, or the series of the changes.
+  auto overrides = [&](const std::string& inland, double end) {
+    return std::vector<std::string>{
+        setting("sph.dp", dp),
+        "sph.transport.heads=-1, -1, 0.00001, 2: head " + inland + "; 1.99999, -1, 3, 2: sea 1",
+        setting("sph.end_time", end), "output.checkpoint_wall_seconds=1e9",
+        "output.visual_interval=0"};
+  };
+  auto number = [](double v) {
+    std::ostringstream m;
+    m.precision(17);
+    m << v;
+    return m.str();
+  };
   WedgeLevel out;
   out.dp = dp;
   out.head_a = heads[0];
   out.head_b = heads[1];
   const auto t0 = std::chrono::steady_clock::now();
   WedgeState rest[2], changed[2];
-  std::string checkpoint[2];
   for (int k = 0; k < 2; ++k) {
     const std::string name =
         "henry-wedge-level" + std::to_string(level) + "-head" + std::to_string(k);
-    const CaseRun run = run_case(options, scene_file, overrides(k, T), name);
+    const CaseRun run = run_case(options, scene_file, overrides(number(heads[k]), T), name);
     rest[k] = wedge_state(run.scene->sph_stage()->particles(), dp, L);
     out.particles = run.result.n_fluid + run.result.n_wall;
-    for (const auto& e : fs::directory_iterator(run.output_dir + "/state"))
-      if (e.path().extension() == ".h5" && e.path().string() > checkpoint[k])
-        checkpoint[k] = e.path().string();
   }
-  // From each steady state with the other head, for twice as long as from rest.
-  for (int k = 0; k < 2; ++k) {
-    const int other = 1 - k;
-    Scene scene(scene_file, overrides(other, 3 * T));
-    sph::SphStage& stage = *scene.sph_stage();
-    stage.set_progress(false);
-    stage.restore(checkpoint[k]);
-    const std::string dir = options.output_dir + "/runs/henry-wedge-level" + std::to_string(level) +
-                            "-from" + std::to_string(k);
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-    fs::create_directories(dir);
-    if (options.threads > 0) omp_set_num_threads(options.threads);
-    stage.run(dir);
-    changed[other] = wedge_state(stage.particles(), dp, L);
-  }
+  // One run with the head as a time series: H_A to T (its steady state from rest), lowered to
+  // H_B for 2 T, raised back to H_A for 2 T; the state just before the raise and at the end.
+  const std::string series = number(heads[0]) + " @ 0, " + number(heads[0]) + " @ " + number(T) +
+                             ", " + number(heads[1]) + " @ " + number(T) + ", " + number(heads[1]) +
+                             " @ " + number(3 * T) + ", " + number(heads[0]) + " @ " +
+                             number(3 * T);
+  const double before_raise = 3 * T * (1 - 1e-6);
+  const CaseRun run =
+      run_case(options, scene_file, overrides(series, 5 * T),
+               "henry-wedge-level" + std::to_string(level) + "-series", {before_raise},
+               [&](double, const sph::ParticleSet& ps) { changed[1] = wedge_state(ps, dp, L); });
+  changed[0] = wedge_state(run.scene->sph_stage()->particles(), dp, L);
   out.toe_a = rest[0].toe;
   out.toe_b = rest[1].toe;
   out.toe_a_from_b = changed[0].toe;

@@ -57,9 +57,9 @@ HenryLevel run_henry_level(const VerifyOptions& options, int level, bool open_se
 
 /// The transient wedge: the Henry aquifer with the inland face at a head instead of an inflow,
 /// run to its steady state from fresh water at the head H_A (1.036 m) and at H_B (1.030 m),
-/// then from each steady state with the head changed to the other, for twice that time (the
-/// checkpoint of the first run restored with the second head). Lowering the inland head
-/// lets the wedge intrude; raising it pushes it back, each to the steady state of its head.
+/// then in one run with the head as a time series: H_A to that time, lowered to H_B for twice
+/// that time and raised back to H_A for as long. Lowering the inland head lets the wedge
+/// intrude; raising it pushes it back, each to the steady state of its head.
 struct WedgeLevel {
   double dp = 0;
   double head_a = 0, head_b = 0;              ///< the inland heads H_A, H_B [m]

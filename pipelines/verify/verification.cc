@@ -39,6 +39,7 @@ int verify_rainfall_column(const VerifyOptions& options);
 int verify_charny_sph(const VerifyOptions& options);
 int verify_ogata_banks(const VerifyOptions& options);
 int verify_henry(const VerifyOptions& options);
+int verify_convection_onset(const VerifyOptions& options);
 int verify_point_source(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
@@ -156,6 +157,10 @@ const std::vector<VerificationCase>& verification_cases() {
        "density-dependent flow and transport: the steady saltwater wedge of the Henry problem "
        "(b = 0.1) against the semi-analytical Fourier-Galerkin solution",
        verify_henry},
+      {"convection-onset",
+       "solute transport: the onset of density-driven convection (Horton-Rogers-Lapwood), the "
+       "growth and decay rates of the first mode against linear stability",
+       verify_convection_onset},
       {"point-source",
        "solute transport: the steady plume of a continuous point source in a uniform flow "
        "with longitudinal and transverse dispersion against Wilson & Miller (1978)",

@@ -111,11 +111,14 @@ TEST_F(Install, APrefixRunsTheExampleScenesByNameFromAnyFolder) {
             std::string::npos)
       << "the log does not say which example scene was taken:\n"
       << check.out << check.err;
-  // A short run of an example scene, written where the user is.
-  const Result run =
-      shell(bin + " run hydrostatic.prm -o out --no-plots --set sph.end_time=0.002", elsewhere);
+  // A short run of an example scene, written where the user is, into a folder named after it;
+  // run again by its bare name, that folder does not hide the example scene.
+  const Result run = shell(
+      bin + " run hydrostatic.prm -o hydrostatic --no-plots --set sph.end_time=0.002", elsewhere);
   EXPECT_EQ(run.status, 0) << run.out << run.err;
-  EXPECT_TRUE(fs::exists(elsewhere / "out" / "run.json"));
+  EXPECT_TRUE(fs::exists(elsewhere / "hydrostatic" / "run.json"));
+  const Result rerun = shell(bin + " check hydrostatic", elsewhere);
+  EXPECT_EQ(rerun.status, 0) << rerun.out << rerun.err;
   // A name that is neither a file nor an example is still reported as the missing file.
   const Result missing = shell(bin + " check no-such-scene", elsewhere);
   EXPECT_EQ(missing.status, 2);

@@ -225,3 +225,81 @@ TEST(Summary, ReportsTheDepositFrontBesideTheFurthestParticle) {
   EXPECT_TRUE(std::isnan(thick[7]));        // nowhere six particles thick
   EXPECT_NEAR(thick[8], 56 * mass, 1e-12 * 56 * mass);  // so all the mass lies beyond
 }
+
+namespace {
+const std::string transport_scene =
+    std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/convection-onset.prm";
+
+/// The convection box's lattice (1 m x 1 m, dp = 0.05 m) in fill order, and c = z with a
+/// marker on particle 7.
+void write_transport_file(const std::string& file, double marker) {
+  std::vector<double> x, c;
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      x.insert(x.end(), {(i + 0.5) * 0.05, (j + 0.5) * 0.05});
+      c.push_back((j + 0.5) * 0.05);
+    }
+  c[7] = marker;
+  core::Hdf5Writer w(file);
+  w.write("position", x);
+  w.write("concentration", c);
+  w.close();
+}
+}  // namespace
+
+TEST(ParticleFile, TheTransportTakesItsInitialConcentrationFromTheFile) {
+  const std::string dir = fresh_dir("concentration");
+  const std::string file = dir + "/c.h5";
+  write_transport_file(file, 0.3);
+  pipelines::Scene scene(transport_scene, {"geometry.fluid=", "geometry.particle_file=" + file,
+                                           "sph.end_time=1", "output.visual_interval=0"});
+  sph::SphStage& stage = *scene.sph_stage();
+  stage.set_progress(false);
+  sph::ParticleSet initial(2);
+  stage.observe({0.0}, [&](double, const sph::ParticleSet& ps) { initial = ps; });
+  stage.run(dir + "/out");
+  const double* x = initial.data(sph::Field::position);
+  const double* c = initial.data(sph::Field::concentration);
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    if (initial.kind()[i] != sph::Kind::fluid) continue;
+    ++seen;
+    const double expected = initial.id()[i] == 7 ? 0.3 : x[2 * i + 1];
+    EXPECT_NEAR(c[i], expected, 1e-15) << "particle " << initial.id()[i];
+  }
+  EXPECT_EQ(seen, 400u);
+}
+
+TEST(ParticleFile, AConcentrationOutsideTheScenesRangeIsAnInputErrorNamingTheParticle) {
+  const std::string dir = fresh_dir("concentration_range");
+  auto message = [&](double marker, std::vector<std::string> extra) {
+    const std::string file = dir + "/c.h5";
+    write_transport_file(file, marker);
+    extra.insert(extra.end(), {"geometry.fluid=", "geometry.particle_file=" + file});
+    return testing_support::input_error_message(
+        [&] { pipelines::Scene scene(transport_scene, extra); });
+  };
+  // The density follows c (rho_s = 1200 kg/m3): the laws hold over [0, 1].
+  std::string m = message(1.2, {});
+  EXPECT_NE(m.find("c.h5"), std::string::npos) << m;
+  EXPECT_NE(m.find("concentration"), std::string::npos) << m;
+  EXPECT_NE(m.find("particle 7"), std::string::npos) << m;
+  EXPECT_NE(m.find("[0, 1]"), std::string::npos) << m;
+  m = message(-0.01, {});
+  EXPECT_NE(m.find("particle 7"), std::string::npos) << m;
+  m = message(std::numeric_limits<double>::quiet_NaN(), {});
+  EXPECT_NE(m.find("particle 7"), std::string::npos) << m;
+  // Without a density or viscosity law c above c_0 is a concentration like any other.
+  {
+    const std::string file = dir + "/c.h5";
+    write_transport_file(file, 1.2);
+    EXPECT_NO_THROW(pipelines::Scene(
+        transport_scene,
+        {"geometry.fluid=", "geometry.particle_file=" + file, "sph.transport.solute_density=0"}));
+  }
+  // The constant initial value is held to the same range.
+  m = testing_support::input_error_message([&] {
+    pipelines::Scene scene(transport_scene, {"sph.transport.initial_concentration=1.5"});
+  });
+  EXPECT_NE(m.find("sph.transport.initial_concentration"), std::string::npos) << m;
+}

@@ -17,13 +17,14 @@ TEST(Henry, TheWedgeConvergesOnTheFourierGalerkinSolution) {
   const auto reference = pipelines::henry_reference(0.264, 0.1, 2, 16, 32);
   const auto coarse = pipelines::run_henry_level(options, 0, false, reference);
   const auto fine = pipelines::run_henry_level(options, 1, false, reference);
-  // Measured: the toe 0.587 and 0.607 m from the sea against 0.624 m (6.0 and 2.7 %).
-  EXPECT_LT(fine.toe_error, 0.05);
-  EXPECT_LT(fine.toe_error, 0.7 * coarse.toe_error);
-  // The isochlors 0.25 / 0.5 / 0.75 within 9.4 / 3.8 / 2.6 % of the toe distance at 5 cm.
-  EXPECT_LT(fine.isochlor_error[0], 0.12);
-  EXPECT_LT(fine.isochlor_error[1], 0.05);
-  EXPECT_LT(fine.isochlor_error[2], 0.04);
+  // Measured: the toe 0.599 and 0.618 m from the sea against 0.624 m (4.0 and 0.92 %; 6.0
+  // and 2.7 % while the impermeable walls drove a flow along them in layered water).
+  EXPECT_LT(fine.toe_error, 0.02);
+  EXPECT_LT(fine.toe_error, 0.4 * coarse.toe_error);
+  // The isochlors 0.25 / 0.5 / 0.75 within 5.9 / 2.4 / 2.6 % of the toe distance at 5 cm.
+  EXPECT_LT(fine.isochlor_error[0], 0.08);
+  EXPECT_LT(fine.isochlor_error[1], 0.035);
+  EXPECT_LT(fine.isochlor_error[2], 0.035);
   for (const auto* l : {&coarse, &fine}) {
     EXPECT_GE(l->c_min, 0.0);
     EXPECT_LE(l->c_max, 1.0);
@@ -38,9 +39,10 @@ namespace {
 
 TEST(HenryWedge, LoweringTheInlandHeadLetsTheWedgeInAndRaisingItPushesItBack) {
   // The inland face at a head: 1.036 m and 1.030 m (the sea's freshwater head is 1.025 m at the
-  // base), each run to its steady state from fresh water, then from the other's steady state.
-  // Measured at dp = 10 cm: the toe 0.357 and 0.477 m from the sea; after the changes c within
-  // 5e-5 of the steady states from rest.
+  // base), each run to its steady state from fresh water; then one run with the head as a
+  // time series, 1.036 m lowered to 1.030 m and raised back. Measured at dp = 10 cm: the toe
+  // 0.354 and 0.476 m from the sea; after the changes c within 4.8e-5 and 8.8e-5 of the steady
+  // states from rest.
   const auto w = pipelines::run_wedge_level(testing_support::verify_options("henry-wedge"), 0);
   EXPECT_GT(w.toe_b, w.toe_a + 0.05);
   EXPECT_NEAR(w.toe_b_from_a, w.toe_b, 1e-3 * w.toe_b);
