@@ -72,3 +72,42 @@ TEST(LeachatePlume, ThePlumeCarriesTheSeepagesSoluteDownstreamWithThePoreVelocit
   EXPECT_GT(last[column(run, "plume x min")], 50 - 5 * 2.0 - 4);
   EXPECT_GE(last[column(run, "plume y min")], 0.0);
 }
+
+TEST(Elder, TwentyPercentHeavierBrineSinksInFingersStablyAndStaysWithinItsRange) {
+  // The stiff case of a 20 % density contrast, on the Elder problem (Ra = 400) at
+  // dp = 10 m for its 20 years.
+  const auto options = geohazard::testing_support::verify_options("elder");
+  const std::string scene = options.scenes_dir + "/elder.prm";
+  const CaseRun run = run_case(options, scene, {"sph.dp=10"}, "elder-dp10");
+  // The same solute without its weight (rho_s = rho_0): no flow, diffusion alone.
+  const CaseRun still = run_case(options, scene, {"sph.dp=10", "sph.transport.solute_density=1000"},
+                                 "elder-dp10-still");
+  const std::size_t y_min = column(run, "plume y min"), x_min = column(run, "plume x min"),
+                    x_max = column(run, "plume x max"), solute = column(run, "solute");
+  auto at_year = [](const CaseRun& r, double years) {
+    return *std::find_if(r.summary.begin(), r.summary.end(),
+                         [&](const auto& row) { return row[0] >= years * 3.1536e7 * 0.999; });
+  };
+  // Convection carries the brine far deeper than diffusion: measured, the 0.2 isochlor's
+  // lowest particle 55 m above the base after 3 years (diffusion alone: 125 m), at the base's
+  // row (5 m) by year 9.
+  EXPECT_LT(at_year(run, 3)[y_min], at_year(still, 3)[y_min] - 40);
+  EXPECT_LE(run.summary.back()[y_min], 15);
+  // The problem is symmetric about x = 300 m, and so is the run.
+  EXPECT_NEAR(run.summary.back()[x_min] + run.summary.back()[x_max], 600, 1e-9);
+  const auto& ps = run.scene->sph_stage()->particles();
+  const double* c = ps.data(geohazard::sph::Field::concentration);
+  for (std::size_t i = 0; i < ps.n_active(); ++i)
+    if (ps.kind()[i] == geohazard::sph::Kind::fluid) {
+      ASSERT_GE(c[i], -1e-3) << "particle " << i;
+      ASSERT_LE(c[i], 1 + 1e-3) << "particle " << i;
+    }
+  // The balance: in - out + the exchange with impermeable walls is the solute in the aquifer.
+  // The exchange is the ends of the brine's box on the top (measured 1.4 % of the inflow at
+  // dp = 10 m, 0.9 % at 5 m, 0.6 % at 2.5 m; 1e-14 with boxes over the whole top): a known
+  // defect, bounded here so that it cannot grow unnoticed.
+  const double walls = balance(run, "exchanged with impermeable walls");
+  EXPECT_NEAR(balance(run, "in") - balance(run, "out") + walls, run.summary.back()[solute],
+              1e-9 * balance(run, "in"));
+  EXPECT_LT(std::abs(walls), 0.02 * balance(run, "in"));
+}
