@@ -355,7 +355,9 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "head H; ...' (3D: x0, y0, z0, x1, y1, z1): a wall particle whose point on the wall "
              "surface (midway to its mirror image) lies in the box holds the total head H [m] "
              "there, u = gamma_w (H - z) (a drainage blanket, a toe drain, a reservoir face); "
-             "the other walls are impermeable");
+             "the other walls are impermeable. H may be a time series 'H0 @ t0, H1 @ t1, ...' "
+             "[s], linear between its points (two at one time make a step): a reservoir drawn "
+             "down or raised");
   s.add_text(section, "water_table", "",
              "elevation [m] of the water table of the K0 state (initial_stress = k0, a "
              "pore_pressure rule other than none): below it u = rho_w g (z_w - z) and the K0 "

@@ -76,6 +76,8 @@ class SoilModule : public Module {
   const char* name() const override { return "soil"; }
   std::vector<Field> fields() const override;
   void initialize(ParticleSet& particles) override;
+  /// The drained walls' heads at time t [s] (a head given as a time series).
+  void set_time(double t) override;
   void configuration_rates(ParticleSet& particles, const NeighbourList& neighbours) override;
   void update_configuration(ParticleSet& particles, double dt) override;
   void prepare(ParticleSet& particles, const NeighbourList& neighbours) override;

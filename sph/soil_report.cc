@@ -161,11 +161,12 @@ nlohmann::json SoilModule::report() const {
         const double q = box < drain_discharge_.size() ? drain_discharge_[box] : 0.0;
         total_out += o;
         total_rate += q;
-        walls.push_back({{"box lower [m]", lo},
-                         {"box upper [m]", hi},
-                         {"head H [m]", w.value},
-                         {std::string("water out") + volume, o},
-                         {std::string("discharge") + rate, q}});
+        walls.push_back(
+            {{"box lower [m]", lo},
+             {"box upper [m]", hi},
+             {"head H [m]", w.series.empty() ? nlohmann::json(w.value) : nlohmann::json(w.series)},
+             {std::string("water out") + volume, o},
+             {std::string("discharge") + rate, q}});
       }
       out["drained_walls (water out < 0: in)"] = walls;
       out[std::string("water out through the drained walls") + volume] = total_out;

@@ -59,12 +59,16 @@ double SoilModule::pore_pressure_at(const SoilMaterial& m, double theta, double 
 
 void SoilModule::read_drained_walls(const core::Parameters& prm) {
   const std::string key = "sph.soil.drained_walls";
-  drained_walls_ = read_wall_boxes(prm, key, env_.dim, {"head"}, "H", "the total head [m]");
+  drained_walls_ = read_wall_boxes(prm, key, env_.dim, {"head"}, "H", "the total head [m]", true);
   if (!drained_walls_.empty() && pore_ != PorePressure::consolidating &&
       prm.text("sph.soil.pore_pressure") != "consolidating")
     throw core::InputError(prm.source_file(), key,
                            "a drained wall takes the flow of the pore water: it needs "
                            "pore_pressure = consolidating");
+}
+
+void SoilModule::set_time(double t) {
+  for (auto& w : drained_walls_) w.set_time(t);
 }
 
 void SoilModule::check_particles(const ParticleSet& ps) const {

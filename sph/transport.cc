@@ -265,6 +265,28 @@ void TransportModule::check_particles(const ParticleSet& ps) const {
   }
 }
 
+int TransportModule::crossing_box(const double* x, const double* image, std::size_t i,
+                                  std::uint32_t j) const {
+  // A corner's wall particle mirrors through the corner point (its mirror has determinant +1,
+  // a plane's -1): its own surface point, the corner, is where its pairs meet the walls.
+  const double* R = &mirror_[3 * j];
+  if (R[0] * R[1] - R[2] * R[2] > 0) return wall_box_[j];
+  // The wall surface of j is the plane midway between j and its image, normal to j - image.
+  double n[2], mid[2];
+  for (int d = 0; d < 2; ++d) {
+    n[d] = x[2 * j + d] - image[2 * j + d];
+    mid[d] = 0.5 * (x[2 * j + d] + image[2 * j + d]);
+  }
+  const double along = (x[2 * j] - x[2 * i]) * n[0] + (x[2 * j + 1] - x[2 * i + 1]) * n[1];
+  const double to_plane = (mid[0] - x[2 * i]) * n[0] + (mid[1] - x[2 * i + 1]) * n[1];
+  const double s = along != 0 ? std::clamp(to_plane / along, 0.0, 1.0) : 1.0;
+  const double p[2] = {x[2 * i] + s * (x[2 * j] - x[2 * i]),
+                       x[2 * i + 1] + s * (x[2 * j + 1] - x[2 * i + 1])};
+  for (std::size_t k = 0; k < wall_boxes_.size(); ++k)
+    if (wall_boxes_[k].holds(p, 2)) return static_cast<int>(k);
+  return -1;
+}
+
 template <class K>
 void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& nl,
                                    const K& kernel) {
@@ -326,6 +348,7 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
   advect_.resize(entries);
   grad_.resize(2 * entries);
   rel_.resize(2 * entries);
+  pair_box_.resize(entries);
   inverse_moment_.assign(3 * n, 0.0);
   storage_.assign(n, 0.0);
   volume_.assign(n, 0.0);
@@ -349,6 +372,7 @@ void TransportModule::coefficients(const ParticleSet& ps, const NeighbourList& n
       grad_[2 * e + 1] = Vj * F * dy;
       rel_[2 * e] = dx;
       rel_[2 * e + 1] = dy;
+      pair_box_[e] = kind[j] == Kind::wall ? crossing_box(x, image, i, j) : -1;
       B[0] -= Vj * F * dx * dx;
       B[1] -= Vj * F * dy * dy;
       B[2] -= Vj * F * dx * dy;
@@ -398,8 +422,15 @@ void TransportModule::weights(const ParticleSet& ps) {
   const std::size_t n = ps.n_active();
   const std::int32_t* kind = ps.kind();
   const double* q_field = ps.data(Field::darcy_flux);
-  // Each particle's Darcy flux: the medium's own; a wall's from its image, mirrored across an
-  // impermeable wall.
+  // The walls water crosses: a head or sea box of the flow, every wall of a uniform flow. A
+  // box of sph.transport.boundaries acts on the advection only there (rates()).
+  crosses_.assign(n, 1);
+  if (flow_ == Flow::darcy)
+    for (std::size_t i = 0; i < n; ++i)
+      crosses_[i] =
+          kind[i] == Kind::wall && head_box_[i] >= 0 && head_boxes_[head_box_[i]].word != "inflow";
+  // Each particle's Darcy flux: the medium's own; a wall's from its image, mirrored across a
+  // wall water does not cross.
   std::vector<double> q(2 * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] == Kind::fluid) {
@@ -413,7 +444,7 @@ void TransportModule::weights(const ParticleSet& ps) {
       qx += image_weight_[k] * q_field[2 * image_other_[k]];
       qy += image_weight_[k] * q_field[2 * image_other_[k] + 1];
     }
-    if (wall_box_[i] < 0) {
+    if (wall_box_[i] < 0 || !crosses_[i]) {
       const double* R = &mirror_[3 * i];
       q[2 * i] = R[0] * qx + R[2] * qy;
       q[2 * i + 1] = R[2] * qx + R[1] * qy;
@@ -476,21 +507,31 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
       double ci = 0;
       for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k)
         ci += image_weight_[k] * c[image_other_[k]];
-      const int b = wall_box_[i];
-      if (b < 0) {
-        cD_[i] = cA_[i] = ci;
-      } else {
-        cD_[i] = boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - ci : ci;
-        cA_[i] = boxes_[b].c;
-      }
+      cD_[i] = cA_[i] = ci;  // the image's c: what a pair through an impermeable part lends
     }
   }
+  // The values wall j lends the pair e: those of the box its crossing point lies in (the pair
+  // and its mirror twin cross the wall surface at the same point, so both take the same kind
+  // of wall, also at a box's ends).
+  auto lent_dispersion = [&](std::uint32_t e, std::uint32_t j) {
+    const int b = pair_box_[e];
+    return b >= 0 && boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - cD_[j] : cD_[j];
+  };
+  // Through a box that water crosses, the inflow brings C. Along a wall water does not cross,
+  // a fixed box lends the advection its ghost value 2 C - c (as to the dispersion: c = C on the
+  // wall surface), an open box (no condition on c there) the image's c.
+  auto lent_advection = [&](std::uint32_t e, std::uint32_t j) {
+    const int b = pair_box_[e];
+    if (b < 0) return cA_[j];
+    if (crosses_[j]) return boxes_[b].c;
+    return boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - cA_[j] : cA_[j];
+  };
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     if (kind[i] != Kind::fluid) continue;
     double gx = 0, gy = 0;
     for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
-      const double dc = cD_[other_[e]] - c[i];
+      const double dc = lent_dispersion(e, other_[e]) - c[i];
       gx += dc * grad_[2 * e];
       gy += dc * grad_[2 * e + 1];
     }
@@ -498,18 +539,22 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
     gradient_[2 * i] = L[0] * gx + L[2] * gy;
     gradient_[2 * i + 1] = L[2] * gx + L[1] * gy;
   }
-  // An impermeable wall lends the mirrored gradient at its image; a box's wall none.
+  // An impermeable wall lends the mirrored gradient at its image, a fixed box's wall that water
+  // does not cross the gradient of its ghost 2 C - c (the mirrored one, reversed); a box's wall
+  // that water crosses none (its C comes in unreconstructed).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::wall || wall_box_[i] >= 0) continue;
+    if (kind[i] != Kind::wall || (wall_box_[i] >= 0 && crosses_[i])) continue;
     double gx = 0, gy = 0;
     for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k) {
       gx += image_weight_[k] * gradient_[2 * image_other_[k]];
       gy += image_weight_[k] * gradient_[2 * image_other_[k] + 1];
     }
     const double* R = &mirror_[3 * i];
-    gradient_[2 * i] = R[0] * gx + R[2] * gy;
-    gradient_[2 * i + 1] = R[2] * gx + R[1] * gy;
+    const double sign =
+        wall_box_[i] >= 0 && boxes_[wall_box_[i]].kind == BoxKind::fixed ? -1.0 : 1.0;
+    gradient_[2 * i] = sign * (R[0] * gx + R[2] * gy);
+    gradient_[2 * i + 1] = sign * (R[2] * gx + R[1] * gy);
   }
   rate.assign(n, 0.0);
   double in = 0, out = 0, decayed = 0, walls = 0;
@@ -519,22 +564,30 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
     double sum = 0;
     for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
       const std::uint32_t j = other_[e];
-      const bool box_wall = kind[j] == Kind::wall && wall_box_[j] >= 0;
+      const bool box_wall = kind[j] == Kind::wall && pair_box_[e] >= 0;
+      // Through a box, water brings C in and leaves with the resident c only where it crosses
+      // the wall (a head or sea box of the flow; any wall of a uniform flow). Where the flow's
+      // wall is impermeable (an inflow box brings its water and solute as a source), the
+      // water of a pair runs along the wall and cancels with its mirror twin's: it carries
+      // the wall's ghost value (lent_advection) with the upwind reconstruction.
+      const bool crossing = box_wall && crosses_[j];
+      const double cAj = kind[j] == Kind::wall ? lent_advection(e, j) : cA_[j];
+      const double cDj = kind[j] == Kind::wall ? lent_dispersion(e, j) : cD_[j];
       const double dx = rel_[2 * e], dy = rel_[2 * e + 1];
       double up;
       if (advect_[e] < 0) {
         // Water comes from j: j's value reconstructed towards i (x_ij from j to i).
         const double G = gradient_[2 * j] * dx + gradient_[2 * j + 1] * dy;
-        const double delta = c[i] - cA_[j];
-        up = cA_[j] + van_leer(2 * G - delta, delta);
-      } else if (box_wall) {
+        const double delta = c[i] - cAj;
+        up = cAj + van_leer(2 * G - delta, delta);
+      } else if (crossing) {
         up = c[i];  // outflow through a box leaves with the resident c
       } else {
         const double G = -(gradient_[2 * i] * dx + gradient_[2 * i + 1] * dy);
-        const double delta = cA_[j] - c[i];
+        const double delta = cAj - c[i];
         up = c[i] + van_leer(2 * G - delta, delta);
       }
-      const double exchange = disperse_[e] * (cD_[j] - c[i]) - advect_[e] * up;
+      const double exchange = disperse_[e] * (cDj - c[i]) - advect_[e] * up;
       sum += exchange;
       if (kind[j] == Kind::wall) {
         if (box_wall)
@@ -653,7 +706,8 @@ std::size_t TransportModule::bytes() const {
              (first_.size() + other_.size() + image_first_.size() + image_other_.size()) +
          sizeof(double) * (conduct_.size() + carry_.size() + isotropic_.size() + volume_.size() +
                            head_.size() + source_.size() + source_c_.size()) +
-         sizeof(std::int32_t) * (wall_box_.size() + head_box_.size());
+         sizeof(std::int32_t) * (wall_box_.size() + head_box_.size() + pair_box_.size()) +
+         crosses_.size();
 }
 
 nlohmann::json TransportModule::report() const {

@@ -115,6 +115,9 @@ class TransportModule : public Module {
   void weights(const ParticleSet& ps);
   template <class K>
   void coefficients(const ParticleSet& ps, const NeighbourList& nl, const K& kernel);
+  /// The index of the box of sph.transport.boundaries that holds the point where the segment
+  /// from particle i to wall particle j crosses j's wall surface, -1 if none.
+  int crossing_box(const double* x, const double* image, std::size_t i, std::uint32_t j) const;
   /// The transport rate of every moving particle at concentrations c (and the walls' values),
   /// and the boundary fluxes of that rate when flux is given.
   void rates(const ParticleSet& ps, const std::vector<double>& c, std::vector<double>& rate,
@@ -172,6 +175,10 @@ class TransportModule : public Module {
   std::vector<double> inverse_moment_;  ///< B_i^-1 of the corrected gradient, 3 values
   std::vector<double> storage_;         ///< V_i n R_d [m3]
   std::vector<std::int32_t> wall_box_;  ///< box of each wall particle, -1: impermeable
+  /// Per entry with a wall: the box its segment's crossing of the wall surface lies in, -1:
+  /// impermeable there (-1 for the entries of two particles of the medium).
+  std::vector<std::int32_t> pair_box_;
+  std::vector<unsigned char> crosses_;  ///< per particle: a wall water crosses (rates())
   std::vector<std::uint32_t> image_first_, image_other_;  ///< a wall's image neighbours
   std::vector<double> image_weight_;
   std::vector<double> mirror_;  ///< each wall particle's mirror, 3 values (xx, yy, xy)

@@ -122,6 +122,24 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
         break;
       }
   }
+  // The length of the box's part of the wall surface a first-layer wall particle stands for:
+  // the stretch of dp along the surface about its surface point, clipped to the box (so that
+  // the box's inflow is Q times its own length, not a whole number of spacings).
+  auto surface_in_box = [&](std::size_t i, const WallBox& box) {
+    const double nx = x[2 * i] - image[2 * i], ny = x[2 * i + 1] - image[2 * i + 1];
+    const double norm = std::hypot(nx, ny);
+    const double t[2] = {-ny / norm, nx / norm};
+    const double b[2] = {0.5 * (x[2 * i] + image[2 * i]), 0.5 * (x[2 * i + 1] + image[2 * i + 1])};
+    double lo = -0.5 * env_.dp, hi = 0.5 * env_.dp;  // along t from b
+    for (int d = 0; d < 2; ++d) {
+      if (std::abs(t[d]) < 1e-12) continue;  // the box holds b in this direction already
+      double a = (box.lo[d] - b[d]) / t[d], c = (box.hi[d] - b[d]) / t[d];
+      if (a > c) std::swap(a, c);
+      lo = std::max(lo, a);
+      hi = std::min(hi, c);
+    }
+    return std::max(0.0, hi - lo);
+  };
   // The inflow boxes' water, shared by the weights with their walls.
   std::vector<double> share(n, 0.0), box_weight(head_boxes_.size(), 0.0),
       box_length(head_boxes_.size(), 0.0), box_c(head_boxes_.size(), 0.0);
@@ -129,7 +147,7 @@ void TransportModule::solve_flow(ParticleSet& ps, double dt) {
     const int k = kind[i] == Kind::wall ? head_box_[i] : -1;
     if (k < 0 || head_boxes_[k].word != "inflow") continue;
     const double gap = std::hypot(x[2 * i] - image[2 * i], x[2 * i + 1] - image[2 * i + 1]);
-    if (gap < 1.2 * env_.dp) box_length[k] += env_.dp;  // the first layer's wall surface
+    if (gap < 1.2 * env_.dp) box_length[k] += surface_in_box(i, head_boxes_[k]);
     box_c[k] = wall_box_[i] >= 0 ? boxes_[wall_box_[i]].c : 0.0;
   }
   for (std::size_t i = 0; i < n; ++i) {

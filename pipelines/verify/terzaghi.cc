@@ -111,11 +111,12 @@ std::vector<std::string> free_water_settings() {
           "output.fields=velocity, stress, pore_pressure, pressure, id"};
 }
 
+/// consolidated: the load q carried by the skeleton alone, u hydrostatic (its drained state).
 Column write_column(const VerifyOptions& options, int level, const std::string& name, bool loaded,
-                    double load = -1) {
+                    double load = -1, bool consolidated = false) {
   Column c = scene_column(options, level);
   c.q = !loaded ? 0.0 : load >= 0 ? load : c.q;
-  c.u0 = c.q * c.k_f / (c.M + c.k_f);
+  c.u0 = consolidated ? 0.0 : c.q * c.k_f / (c.M + c.k_f);
   const double d_sigma = c.q - c.u0;  // the skeleton's share of the undrained load [Pa]
   c.file = options.output_dir + "/runs/" + name + "-column.h5";
   std::filesystem::create_directories(options.output_dir + "/runs");
@@ -253,6 +254,104 @@ TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level) {
                       out.settlement_error <= degree_target &&
                       out.isochrone_error <= isochrone_target;
   return out;
+}
+
+HeadRiseLevel run_head_rise_level(const VerifyOptions& options, int level) {
+  const std::string name = "head-rise-level" + std::to_string(level);
+  // The consolidated column under the scene's load, its top impermeable, its base a drained
+  // wall at the head of the hydrostatic state (the column's top), raised by rise at t1.
+  const Column col = write_column(options, level, name, true, -1, true);
+  const double H = col.H, top = col.top, base = top - H, gamma_w = col.gamma_w, c_v = col.c_v;
+  const double rise = 0.3, t1 = 0.05 * H * H / c_v;
+  std::ostringstream walls;
+  walls.precision(17);
+  walls << "sph.soil.drained_walls=-1, -1, " << col.x0 + col.width + 1 << ", " << base + 1e-5
+        << ": head " << top << " @ 0, " << top << " @ " << t1 << ", " << top + rise << " @ " << t1;
+  HeadRiseLevel out;
+  out.rise = rise;
+  // The state just before the rise is the reference of each particle's u: the column on the
+  // SPH lattice settles a little from the file's state (the lattice sum of the gradient), and
+  // its u drifts by that until t1 (reported as before).
+  std::vector<double> times = {t1 * (1 - 1e-6)};
+  for (double tv : observed_tv) times.push_back(t1 + tv * H * H / c_v);
+  std::vector<std::vector<double>>
+      rise_rows;                            // per time: the rows' mean rise of u / (gamma_w rise)
+  std::vector<double> heights;              // the rows' height above the base / H
+  std::map<std::int32_t, double> u_before;  // by particle id
+  auto observer = [&](double, const sph::ParticleSet& ps) {
+    const double* x0 = ps.data(sph::Field::initial_position);
+    const double* u = ps.data(sph::Field::pore_pressure);
+    const bool reference = u_before.empty();
+    std::map<long, std::array<double, 2>> rows;  // rise sum, count
+    for (std::size_t i = 0; i < ps.n_active(); ++i) {
+      if (ps.kind()[i] != sph::Kind::fluid) continue;
+      const double y0 = x0[2 * i + 1];
+      auto& r = rows[std::lround((y0 - base) / col.dp - 0.5)];
+      if (reference) {
+        u_before[ps.id()[i]] = u[i];
+        r[0] += (u[i] - gamma_w * (top - y0)) / (gamma_w * rise);
+      } else {
+        r[0] += (u[i] - u_before.at(ps.id()[i])) / (gamma_w * rise);
+      }
+      r[1] += 1;
+    }
+    std::vector<double> mean;
+    heights.clear();
+    for (const auto& [row, r] : rows) {
+      heights.push_back((row + 0.5) * col.dp / H);
+      mean.push_back(r[0] / r[1]);
+    }
+    rise_rows.push_back(mean);
+  };
+  std::vector<std::string> overrides = column_overrides(col, times.back() * (1 + 1e-9));
+  overrides.insert(overrides.end(), {"sph.soil.drained_surface=false", walls.str()});
+  const CaseRun run = run_case(options, col.scene_file, overrides, name, times, observer);
+  out.result = level_result(run, level, col.dp);
+  // Before t1 the base holds its old head: u moves only by the column's settling.
+  for (double r : rise_rows.front()) out.before = std::max(out.before, std::abs(r));
+  for (std::size_t k = 1; k < rise_rows.size(); ++k) {
+    const double tv = observed_tv[k - 1];
+    double mean = 0;
+    for (std::size_t r = 0; r < heights.size(); ++r) {
+      const double exact = 1 - terzaghi_excess(heights[r], tv);
+      out.isochrone_error = std::max(out.isochrone_error, std::abs(rise_rows[k][r] - exact));
+      mean += rise_rows[k][r] / double(heights.size());
+    }
+    out.tv.push_back(tv);
+    out.degree.push_back(mean);
+    out.degree_exact.push_back(terzaghi_degree(tv));
+    out.degree_error = std::max(out.degree_error,
+                                std::abs(mean - out.degree_exact.back()) / out.degree_exact.back());
+  }
+  out.result.error = std::max(out.degree_error, out.isochrone_error);
+  out.result.passed = rise_rows.size() == observed_tv.size() + 1 &&
+                      out.degree_error <= degree_target && out.isochrone_error <= isochrone_target;
+  return out;
+}
+
+int verify_head_rise(const VerifyOptions& options) {
+  std::vector<std::vector<double>> rows;
+  std::vector<LevelResult> levels;
+  for (int k = 0; k < options.levels; ++k) {
+    const HeadRiseLevel l = run_head_rise_level(options, k);
+    levels.push_back(l.result);
+    for (std::size_t t = 0; t < l.tv.size(); ++t)
+      rows.push_back({double(k), l.result.dp, double(l.result.particles), double(l.result.steps),
+                      l.result.wall_seconds, l.tv[t], l.degree_exact[t], l.degree[t], l.before,
+                      l.result.error, l.result.passed ? 1.0 : 0.0});
+    std::ostringstream m;
+    m << "  head-rise level " << k << ": dp = " << l.result.dp << " m, " << l.result.particles
+      << " particles, " << l.result.steps << " steps, " << l.result.wall_seconds << " s; U error "
+      << 100 * l.degree_error << " %, isochrones within " << 100 * l.isochrone_error
+      << " % of gamma_w dH; before the rise " << l.before;
+    core::Log::info(m.str());
+  }
+  write_table(options.output_dir + "/head-rise.csv",
+              {"level", "dp [m]", "particles", "steps", "wall [s]", "T_v", "U exact",
+               "U from the rise of u", "largest change before the rise / (gamma_w dH)",
+               "error (largest of U and the isochrones)", "passed"},
+              rows);
+  return levels.back().passed ? 0 : 1;
 }
 
 SaturatedColumnLevel run_saturated_column_level(const VerifyOptions& options, int level) {

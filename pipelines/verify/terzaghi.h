@@ -37,6 +37,24 @@ struct TerzaghiLevel {
 /// Runs level k (dp = 0.04 m / 2^k).
 TerzaghiLevel run_terzaghi_level(const VerifyOptions& options, int level);
 
+/// The consolidated column under the scene's load, its top impermeable and its base a drained
+/// wall (sph.soil.drained_walls with the head as a time series): at t1 the base's head is raised
+/// by dH (a reservoir rising under the layer). The rise of u follows Terzaghi's series with the
+/// drained boundary at the base: u - u_hydrostatic = gamma_w dH (1 - sum (2/M) sin(M z / H)
+/// exp(-M^2 T_v)), z the height above the base, T_v = c_v (t - t1) / H^2, measured from each
+/// particle's u just before t1; its mean over the column is U(T_v).
+struct HeadRiseLevel {
+  LevelResult result;  ///< error: the larger of the U and isochrone errors over the T_v
+  double rise = 0;     ///< dH [m]
+  std::vector<double> tv, degree, degree_exact;  ///< mean rise / (gamma_w dH) against U(T_v)
+  double degree_error = 0;                       ///< max |mean - U| / U [-]
+  double isochrone_error = 0;  ///< max over the rows and T_v of |rise / (gamma_w dH) - series|
+  /// max over the rows of |u - u_hydrostatic| / (gamma_w dH) just before t1: the drift of the
+  /// column's settling on the SPH lattice, from which the rise is measured.
+  double before = 0;
+};
+HeadRiseLevel run_head_rise_level(const VerifyOptions& options, int level);
+
 /// The same column unloaded, saturated with the water table at its drained top, left at rest
 /// for 0.5 s: the effective stress is the buoyant weight, sigma'_v = -gamma' z, and u stays
 /// hydrostatic, gamma_w z (no flow).

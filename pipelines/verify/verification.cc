@@ -40,6 +40,7 @@ int verify_charny_sph(const VerifyOptions& options);
 int verify_ogata_banks(const VerifyOptions& options);
 int verify_henry(const VerifyOptions& options);
 int verify_convection_onset(const VerifyOptions& options);
+int verify_head_rise(const VerifyOptions& options);
 int verify_point_source(const VerifyOptions& options);
 
 const std::vector<VerificationCase>& verification_cases() {
@@ -157,6 +158,10 @@ const std::vector<VerificationCase>& verification_cases() {
        "density-dependent flow and transport: the steady saltwater wedge of the Henry problem "
        "(b = 0.1) against the semi-analytical Fourier-Galerkin solution",
        verify_henry},
+      {"head-rise",
+       "two-phase soil: the base of a consolidated column drained at a head that rises in time "
+       "(a time series), the pore pressure's rise against Terzaghi's series",
+       verify_head_rise},
       {"convection-onset",
        "solute transport: the onset of density-driven convection (Horton-Rogers-Lapwood), the "
        "growth and decay rates of the first mode against linear stability",

@@ -22,8 +22,8 @@ TEST(ConvectionOnset, TheFirstModeGrowsAndDecaysAtTheLinearStabilityRate) {
   for (const double factor : {2.0, 0.5}) {
     const auto coarse = pipelines::run_convection_onset_level(options, 0, factor);
     const auto fine = pipelines::run_convection_onset_level(options, 1, factor);
-    // Measured, of the rate's scale 2 pi^2 D / H^2: at 2 Ra_c 1.32 and 0.32 %, at Ra_c / 2
-    // 0.68 and 0.17 % (order 2).
+    // Measured, of the rate's scale 2 pi^2 D / H^2: at 2 Ra_c 1.30 and 0.32 %, at Ra_c / 2
+    // 0.66 and 0.17 % (order 2).
     EXPECT_GT(fine.sigma * coarse.sigma, 0);
     EXPECT_EQ(fine.sigma > 0, factor > 1) << "the mode must grow above Ra_c and decay below";
     EXPECT_LT(fine.result.error, 0.006) << factor;

@@ -112,3 +112,25 @@ TEST(SubmergedSlope, ASlopeUnderWaterDrainsAtTheWatersVaryingPressure) {
   EXPECT_GT(l.wet_surface, 20);
   EXPECT_LT(l.head_error, 0.01);
 }
+
+TEST(HeadRise, ARisingHeadAtTheDrainedBaseSpreadsUpAsTerzaghisSeries) {
+  // The base's head given as a time series, raised by 0.3 m at t1 = 0.05 H^2 / c_v; the top
+  // impermeable. Measured at dp = H/25 and H/50: U within 2.3 and 1.2 %, the isochrones
+  // within 4.0 and 1.6 % of gamma_w dH; before t1 the column's settling on the lattice moves u
+  // by 4.1 and 1.6 % of gamma_w dH, and the head holds (a head that rose at t = 0 would move
+  // it by all of gamma_w dH).
+  const auto options = geohazard::testing_support::verify_options("head-rise");
+  const HeadRiseLevel coarse = run_head_rise_level(options, 0);
+  const HeadRiseLevel fine = run_head_rise_level(options, 1);
+  for (const HeadRiseLevel* l : {&coarse, &fine}) {
+    ASSERT_EQ(l->tv.size(), 4u);
+    EXPECT_LT(l->before, 0.06);
+    EXPECT_LT(l->isochrone_error, 0.05);
+    for (std::size_t k = 1; k < l->tv.size(); ++k) EXPECT_GT(l->degree[k], l->degree[k - 1]);
+  }
+  // The targets for Terzaghi's case at the finer level: U within 2 %, the isochrones
+  // within 3 %; and converging.
+  EXPECT_LT(fine.degree_error, 0.02);
+  EXPECT_LT(fine.isochrone_error, 0.03);
+  EXPECT_LT(fine.degree_error, 0.7 * coarse.degree_error);
+}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "pipelines/scene.h"
 #include "pipelines/verify/case_runner.h"
@@ -57,11 +58,17 @@ TEST(LeachatePlume, ThePlumeCarriesTheSeepagesSoluteDownstreamWithThePoreVelocit
                                "leachate-plume-dp4");
   const auto& last = run.summary.back();
   const double t = last[0];
-  // Every kilogram the sources gave (1.6e-7 m2/s for 20 years) is in the aquifer or has left
-  // it, to the round-off of the step sums (measured 1.4e-9).
-  const double given = 25 * 6.4e-9 * t;
-  EXPECT_NEAR(balance(run, "in"), given, 1e-8 * given);
-  EXPECT_NEAR(last[column(run, "solute")] + balance(run, "out"), given, 1e-6 * given);
+  // The seepage (3.1746e-9 m/s over the footprint's 50 m for 20 years) is in the aquifer, but
+  // for the little that the dispersive tail carries out of the far face by then (measured
+  // 7.6e-6 of it; the inflow box along the wall brought 8 times the seepage while the flow's
+  // pairs with the box's walls took C in and the resident c out pair by pair).
+  const double given = 3.1746e-9 * 50 * t;
+  EXPECT_NEAR(last[column(run, "solute")], given, 1e-4 * given);
+  EXPECT_LE(last[column(run, "solute")], given * (1 + 1e-12));
+  EXPECT_NEAR(
+      balance(run, "in") - balance(run, "out") + balance(run, "exchanged with impermeable walls"),
+      last[column(run, "solute")], 1e-9 * given);
+  EXPECT_LT(std::abs(balance(run, "exchanged with impermeable walls")), 1e-9 * given);
   // The plume's 1 % front moves downstream of the footprint's end (x = 100 m) with the pore
   // velocity v = K i / n = 3.33e-7 m/s, spread by sigma = sqrt(2 alpha_L v t): within three
   // sigma of 100 m + v t (measured 322 m against 310 m, sigma = 29 m).
@@ -78,7 +85,19 @@ TEST(Elder, TwentyPercentHeavierBrineSinksInFingersStablyAndStaysWithinItsRange)
   // dp = 10 m for its 20 years.
   const auto options = geohazard::testing_support::verify_options("elder");
   const std::string scene = options.scenes_dir + "/elder.prm";
-  const CaseRun run = run_case(options, scene, {"sph.dp=10"}, "elder-dp10");
+  // c over the run, in every yearly state.
+  std::vector<double> years;
+  for (int y = 1; y <= 20; ++y) years.push_back(y * 3.1536e7 * (1 - 1e-9));
+  double c_low = 1e300, c_high = -1e300;
+  const CaseRun run = run_case(options, scene, {"sph.dp=10"}, "elder-dp10", years,
+                               [&](double, const geohazard::sph::ParticleSet& ps) {
+                                 const double* c = ps.data(geohazard::sph::Field::concentration);
+                                 for (std::size_t i = 0; i < ps.n_active(); ++i)
+                                   if (ps.kind()[i] == geohazard::sph::Kind::fluid) {
+                                     c_low = std::min(c_low, c[i]);
+                                     c_high = std::max(c_high, c[i]);
+                                   }
+                               });
   // The same solute without its weight (rho_s = rho_0): no flow, diffusion alone.
   const CaseRun still = run_case(options, scene, {"sph.dp=10", "sph.transport.solute_density=1000"},
                                  "elder-dp10-still");
@@ -95,19 +114,15 @@ TEST(Elder, TwentyPercentHeavierBrineSinksInFingersStablyAndStaysWithinItsRange)
   EXPECT_LE(run.summary.back()[y_min], 15);
   // The problem is symmetric about x = 300 m, and so is the run.
   EXPECT_NEAR(run.summary.back()[x_min] + run.summary.back()[x_max], 600, 1e-9);
-  const auto& ps = run.scene->sph_stage()->particles();
-  const double* c = ps.data(geohazard::sph::Field::concentration);
-  for (std::size_t i = 0; i < ps.n_active(); ++i)
-    if (ps.kind()[i] == geohazard::sph::Kind::fluid) {
-      ASSERT_GE(c[i], -1e-3) << "particle " << i;
-      ASSERT_LE(c[i], 1 + 1e-3) << "particle " << i;
-    }
+  // Measured c within [0, 0.959]; -0.012 while the water along the brine's box carried the
+  // image's c instead of the box's ghost value.
+  EXPECT_GE(c_low, -1e-3);
+  EXPECT_LE(c_high, 1 + 1e-3);
   // The balance: in - out + the exchange with impermeable walls is the solute in the aquifer.
-  // The exchange is the ends of the brine's box on the top (measured 1.4 % of the inflow at
-  // dp = 10 m, 0.9 % at 5 m, 0.6 % at 2.5 m; 1e-14 with boxes over the whole top): a known
-  // defect, bounded here so that it cannot grow unnoticed.
+  // The exchange (measured 3e-7 of the inflow) was 1.4 % while a wall particle at the ends of
+  // the brine's box took its kind from its own place instead of the pair's crossing.
   const double walls = balance(run, "exchanged with impermeable walls");
   EXPECT_NEAR(balance(run, "in") - balance(run, "out") + walls, run.summary.back()[solute],
               1e-9 * balance(run, "in"));
-  EXPECT_LT(std::abs(walls), 0.02 * balance(run, "in"));
+  EXPECT_LT(std::abs(walls), 2e-6 * balance(run, "in"));
 }
