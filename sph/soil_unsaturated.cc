@@ -59,7 +59,7 @@ double SoilModule::pore_pressure_at(const SoilMaterial& m, double theta, double 
 
 void SoilModule::read_drained_walls(const core::Parameters& prm) {
   const std::string key = "sph.soil.drained_walls";
-  drained_walls_ = read_wall_boxes(prm, key, env_.dim, {"head"}, "H", "the total head [m]", true);
+  drained_walls_ = read_wall_boxes(prm, key, env_.dim, {"head"}, "H", "the total head [m]");
   if (!drained_walls_.empty() && pore_ != PorePressure::consolidating &&
       prm.text("sph.soil.pore_pressure") != "consolidating")
     throw core::InputError(prm.source_file(), key,

@@ -148,7 +148,7 @@ TransportModule::TransportModule(const core::Parameters& prm, const Environment&
 
 void TransportModule::read_boxes(const core::Parameters& prm) {
   for (const auto& w : read_wall_boxes(prm, "sph.transport.boundaries", env_.dim, {"fixed", "open"},
-                                       "C", "the concentration c / c_0", true)) {
+                                       "C", "the concentration c / c_0")) {
     bool negative = w.value < 0;
     for (const auto& p : w.series) negative = negative || p[1] < 0;
     if (negative)
@@ -684,7 +684,7 @@ void TransportModule::set_time(double t) {
     wall_boxes_[k].set_time(t);
     boxes_[k].c = wall_boxes_[k].value;
   }
-  for (auto& b : head_boxes_) b.set_time(t);
+  // The heads: solve_flow sets them for its step (its start, or its end when transient).
 }
 
 double TransportModule::solute(const ParticleSet& ps) const {

@@ -46,8 +46,7 @@ void TransportModule::read_flow(const core::Parameters& prm) {
   head_boxes_ =
       read_wall_boxes(prm, "sph.transport.heads", env_.dim, {"head", "sea", "inflow"}, "H",
                       "the head [m] (head), the sea level [m] (sea) or the inflow "
-                      "[m/s] (inflow)",
-                      true);
+                      "[m/s] (inflow)");
   for (const auto& b : head_boxes_) heads_vary_ = heads_vary_ || !b.series.empty();
   if (flow_ == Flow::darcy) {
     bool fixes_head = false;

@@ -47,8 +47,7 @@ double WallBox::at(double t) const {
 
 std::vector<WallBox> read_wall_boxes(const core::Parameters& prm, const std::string& key, int dim,
                                      const std::vector<std::string>& words,
-                                     const std::string& symbol, const std::string& meaning,
-                                     bool series) {
+                                     const std::string& symbol, const std::string& meaning) {
   // "': head H'", or "': fixed C' or ': open C'".
   std::string forms;
   for (const auto& w : words)
@@ -78,9 +77,9 @@ std::vector<WallBox> read_wall_boxes(const core::Parameters& prm, const std::str
            "D (" + corners + ")");
     std::stringstream rest(entry.substr(colon + 1));
     std::string word;
-    const std::string expected =
-        "expected " + forms + " with " + symbol + " " + meaning +
-        (series ? " (or a time series '" + symbol + "0 @ t0, " + symbol + "1 @ t1, ...' [s])" : "");
+    const std::string expected = "expected " + forms + " with " + symbol + " " + meaning +
+                                 " (or a time series '" + symbol + "0 @ t0, " + symbol +
+                                 "1 @ t1, ...' [s])";
     if (!(rest >> word) || std::find(words.begin(), words.end(), word) == words.end())
       fail(expected);
     std::string tail;
@@ -90,7 +89,6 @@ std::vector<WallBox> read_wall_boxes(const core::Parameters& prm, const std::str
       points.push_back({0, 0});
       if (!parse_number(tail, points.back()[1])) fail(expected);
     } else {
-      if (!series) fail(expected + ": this key takes no time series");
       std::stringstream items(tail);
       std::string item;
       while (std::getline(items, item, ',')) {

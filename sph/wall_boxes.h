@@ -3,7 +3,7 @@
 /// the solute's boundaries at a concentration): the scene key's ';'-separated entries
 /// `x0, y0, x1, y1: WORD VALUE` (2D; 3D adds z0 and z1). A wall particle belongs to a box when
 /// its wall surface point (midway between the particle and its mirror image) lies inside.
-/// Where a key allows it, VALUE may be a time series `v0 @ t0, v1 @ t1, ...` [value @ s]:
+/// VALUE may be a time series `v0 @ t0, v1 @ t1, ...` [value @ s]:
 /// linear between its points, v0 before t0 and the last value after the last time; two points
 /// at the same time make a step (the later value holds from that time on).
 
@@ -39,12 +39,11 @@ struct WallBox {
 };
 
 /// Reads the boxes of key; each entry's word must be one of words, followed by a finite number
-/// (symbol and meaning name it in the messages: "H", "the total head [m]"), or a time series
-/// when series is true. Throws InputError naming the key and the entry.
+/// (symbol and meaning name it in the messages: "H", "the total head [m]") or a time series.
+/// Throws InputError naming the key and the entry.
 std::vector<WallBox> read_wall_boxes(const core::Parameters& prm, const std::string& key, int dim,
                                      const std::vector<std::string>& words,
-                                     const std::string& symbol, const std::string& meaning,
-                                     bool series = false);
+                                     const std::string& symbol, const std::string& meaning);
 
 /// Throws InputError naming the key when a box holds the wall surface of no wall particle of
 /// particles (with Field::wall_image); effect says what such a box would fail to do.

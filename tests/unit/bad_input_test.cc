@@ -203,6 +203,19 @@ const std::vector<BadCase> cases = {
     scene("transport_boundary_negative", "transport_strip.prm",
           {"sph.transport.boundaries", "below 0"})
         .with_args({"--set", "sph.transport.boundaries=-1, -1, 0, 1: fixed -1"}),
+    scene("transport_series_times_decrease", "transport_strip.prm",
+          {"sph.transport.boundaries", "must not decrease", "5 s after 10 s"})
+        .with_args({"--set", "sph.transport.boundaries=-1, -1, 0.00001, 1: fixed 1 @ 10, 0 @ 5"}),
+    scene("transport_series_point_malformed", "transport_strip.prm",
+          {"sph.transport.boundaries", "series point", "'C @ t'"})
+        .with_args({"--set", "sph.transport.boundaries=-1, -1, 0.00001, 1: fixed 1 @ 0, 0.5"}),
+    scene("transport_series_negative", "transport_strip.prm",
+          {"sph.transport.boundaries", "below 0"})
+        .with_args({"--set", "sph.transport.boundaries=-1, -1, 0.00001, 1: fixed 1 @ 0, -0.5 @ 9"}),
+    scene("transport_series_three_at_one_time", "transport_strip.prm",
+          {"sph.transport.boundaries", "three series points at 5 s"})
+        .with_args(
+            {"--set", "sph.transport.boundaries=-1, -1, 0.00001, 1: fixed 1 @ 5, 0 @ 5, 1 @ 5"}),
     scene("transport_flow_through_a_wall", "transport_strip.prm",
           {"sph.transport.darcy_flux", "crosses the impermeable wall"})
         .with_args({"--set", "sph.transport.boundaries="}),
