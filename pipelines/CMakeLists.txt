@@ -39,6 +39,7 @@ add_library(geohazard_pipelines
   verify/ogata_banks.cc
   verify/henry.cc
   verify/convection_onset.cc
+  verify/unsaturated_column.cc
   verify/point_source.cc
   verify/water_on_soil.cc
   verify/slide_into_water.cc

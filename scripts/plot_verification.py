@@ -28,6 +28,9 @@ Reads the CSV tables in DIR and writes PNG plots next to them:
                                         level against the Fourier-Galerkin solution)
   convection-onset.csv               -> convection-onset-error.png (the growth and the decay
                                         rate's error against run time)
+  unsaturated-column.csv             -> unsaturated-column-error.png (the steady and the
+                                        transient heads' and the solute front's error against
+                                        run time)
   any other *.csv with a 'wall [s]' column and a column whose name contains 'error'
                                      -> <name>-error.png
 
@@ -68,7 +71,7 @@ KNOWN_TABLES = {"dam-break.csv", "dam-break-fronts.csv", "dam-break-experiments.
                 "column-collapse.csv", "column-collapse-rough-separation.csv",
                 "column-collapse-mu-i.csv",
                 "ogata-banks-profile.csv", "henry-isochlors.csv", "henry-open-sea-isochlors.csv",
-                "convection-onset.csv"}
+                "convection-onset.csv", "unsaturated-column.csv"}
 # Bui et al. (2008) (verification_cases.md): the quoted experimental toe and phi.
 BUI_TOE_BAND = (0.30, 0.35)
 BUI_PHI = 19.8
@@ -645,6 +648,25 @@ def plot_generic(directory, path):
     save(fig, directory, name + "-error.png")
 
 
+def add_error_series(ax, wall, err, dps, label, walls, errs):
+    """One line of error against wall time, its points labelled with dp; collects the points."""
+    ok = usable(wall, err)
+    if not ok.any():
+        return
+    order = np.argsort(wall[ok])
+    line, = ax.plot(wall[ok][order], err[ok][order], "o-", label=label)
+    label_points(ax, wall[ok], err[ok], dps[ok], line.get_color())
+    walls.extend(wall[ok])
+    errs.extend(err[ok])
+
+
+def finish_error_series(fig, ax, walls, errs, directory, png):
+    if walls:
+        pad_limits(ax, np.array(walls), np.array(errs), relative=False)
+    ax.legend(fontsize=8)
+    save(fig, directory, png)
+
+
 def plot_convection_onset(directory):
     t = read(directory, "convection-onset.csv")
     if t is None:
@@ -658,19 +680,28 @@ def plot_convection_onset(directory):
     walls, errs = [], []
     for factor, label in ((2.0, "Ra = 2 Ra_c (grows)"), (0.5, "Ra = Ra_c / 2 (decays)")):
         rows = np.isclose(t.col(k_ra), factor)
-        wall, err = t.col(k_wall)[rows], t.col(k_err)[rows]
-        ok = usable(wall, err)
-        if not ok.any():
-            continue
-        order = np.argsort(wall[ok])
-        line, = ax.plot(wall[ok][order], err[ok][order], "o-", label=label)
-        label_points(ax, wall[ok], err[ok], t.col(k_dp)[rows][ok], line.get_color())
-        walls.extend(wall[ok])
-        errs.extend(err[ok])
-    if walls:
-        pad_limits(ax, np.array(walls), np.array(errs), relative=False)
-    ax.legend(fontsize=8)
-    save(fig, directory, "convection-onset-error.png")
+        add_error_series(ax, t.col(k_wall)[rows], t.col(k_err)[rows], t.col(k_dp)[rows], label,
+                         walls, errs)
+    finish_error_series(fig, ax, walls, errs, directory, "convection-onset-error.png")
+
+
+def plot_unsaturated_column(directory):
+    t = read(directory, "unsaturated-column.csv")
+    if t is None:
+        return
+    # Columns (pipelines/verify/unsaturated_column.cc): a wall time and an error for each of the
+    # three runs of a level.
+    k_dp = t.find("dp")
+    fig, ax = error_axes("Unsaturated column under rain (Gardner's soil)",
+                         "error (relative)", relative=False)
+    walls, errs = [], []
+    for wall_name, err_name, label in (
+            ("steady wall", "steady head error", "steady head, max / max suction"),
+            ("transient wall", "transient head error", "wetting head at t* = 1/2"),
+            ("solute wall", "solute front L2 error", "solute front, L2")):
+        add_error_series(ax, t.col(t.find(wall_name)), t.col(t.find(err_name)), t.col(k_dp),
+                         label, walls, errs)
+    finish_error_series(fig, ax, walls, errs, directory, "unsaturated-column-error.png")
 
 
 def plot_ogata_banks_profile(directory):
@@ -739,6 +770,7 @@ def main(argv):
     plot_terzaghi(directory)
     plot_ogata_banks_profile(directory)
     plot_convection_onset(directory)
+    plot_unsaturated_column(directory)
     plot_henry_isochlors(directory, "henry-isochlors",
                          "Henry problem (b = 0.1), finest level")
     plot_henry_isochlors(directory, "henry-open-sea-isochlors",

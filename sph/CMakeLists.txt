@@ -9,6 +9,7 @@ add_library(geohazard_sph
   neighbour_list.cc
   particles.cc
   polyline.cc
+  retention_keys.cc
   probes.cc
   soil.cc
   soil_initial_state.cc
@@ -22,6 +23,8 @@ add_library(geohazard_sph
   stability.cc
   transport.cc
   transport_flow.cc
+  transport_report.cc
+  transport_unsaturated.cc
   wall_boxes.cc
   wall_guard.cc
   water.cc

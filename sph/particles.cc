@@ -28,8 +28,10 @@ constexpr std::array<FieldInfo, static_cast<int>(Field::count)> g_fields = {{
     {"pore_pressure", "Pa", 1, true, true},
     {"concentration", "-", 1, true, true},
     {"darcy_flux", "m/s", 0, true, true},
-    {"head", "m", 1, false, true},
+    {"head", "m", 1, true, true},
     {"wall_normal_force", "N", 1, true, true},
+    {"water_content", "-", 1, true, true},
+    {"saturation", "-", 1, false, true},
 }};
 }  // namespace
 

@@ -43,6 +43,8 @@ enum class Field : int {
   head,               ///< freshwater head h = p / (rho_0 g) + z of that water [m]
   wall_normal_force,  ///< normal force of a friction wall particle on its soil neighbours that its
                       ///< friction takes, relaxed with sph.soil.wall_friction_time [N/m in 2D, N]
+  water_content,      ///< volumetric water content theta of a fixed unsaturated medium [-]
+  saturation,         ///< degree of saturation S of that medium's pores [-]
   count
 };
 

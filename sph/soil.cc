@@ -5,14 +5,15 @@
 #include "sph/soil.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/log.h"
 #include "core/parameters.h"
+#include "sph/retention_keys.h"
 
 namespace geohazard::sph {
 
@@ -159,21 +160,7 @@ SoilMaterial read_material(const core::Parameters& prm, const std::string& name,
           "k_v / k_h = " + std::to_string(m.anisotropy) + " lies outside [0.01, 100]");
   }
   m.kozeny_carman = prm.boolean(sec + ".kozeny_carman");
-  const std::string retention = prm.text(sec + ".retention");
-  if (retention != "none") {
-    m.unsaturated = true;
-    m.retention.law = retention == "gardner" ? materials::RetentionLaw::gardner
-                                             : materials::RetentionLaw::van_genuchten;
-    m.retention.g_a = prm.real(sec + ".g_a");
-    m.retention.g_n = prm.real(sec + ".g_n");
-    m.retention.g_l = prm.real(sec + ".g_l");
-    m.retention.s_res = prm.real(sec + ".residual_saturation");
-    m.retention.k_rel_min = prm.real(sec + ".k_rel_min");
-    if (m.retention.law == materials::RetentionLaw::van_genuchten && m.retention.g_n <= 1)
-      throw core::InputError(file, sec + ".g_n",
-                             "van Genuchten's n must exceed 1 (the retention curve needs "
-                             "(n - 1) / n > 0)");
-  }
+  m.unsaturated = read_retention(prm, sec, m.retention);
   return m;
 }
 
@@ -316,14 +303,14 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "hydraulic_conductivity is then k_h, across it (a layered fill, a waste body "
              "placed in lifts), K = k_h (I + (k_v / k_h - 1) g^ g^T), k_v / k_h within [0.01, "
              "100]; between two materials the harmonic mean of each; 0: k_v = k_h");
-  s.add_selection(section, "retention", "none", "none|van_genuchten|gardner",
-                  "pore water of an unsaturated soil (pore_pressure = consolidating): none (a "
-                  "pore at u <= 0 holds air, takes no flow and keeps its u); van_genuchten or "
-                  "gardner (materials/retention.h, the FEM stage's laws): the saturation S(psi) "
-                  "and relative conductivity k_rel(psi) at the pressure head psi = u / gamma_w, "
-                  "the flow advancing the water content n S + u / K_f (Richards' equation with "
-                  "the volume change of the skeleton), and Bishop's effective stress sigma' = "
-                  "sigma + S u I");
+  declare_retention(s, section,
+                    "pore water of an unsaturated soil (pore_pressure = consolidating): none (a "
+                    "pore at u <= 0 holds air, takes no flow and keeps its u); van_genuchten or "
+                    "gardner (materials/retention.h, the FEM stage's laws): the saturation S(psi) "
+                    "and relative conductivity k_rel(psi) at the pressure head psi = u / gamma_w, "
+                    "the flow advancing the water content n S + u / K_f (Richards' equation with "
+                    "the volume change of the skeleton), and Bishop's effective stress sigma' = "
+                    "sigma + S u I");
   s.add_real(section, "porosity", 0.4, 1e-3, 0.999, "-",
              "porosity n_0 of the initial state: the water content n S of a soil with a "
              "retention law, and the reference of kozeny_carman");
@@ -332,17 +319,6 @@ void SoilModule::declare_parameters(core::ParameterSchema& s) {
              "particle's current volume, n = 1 - (1 - n_0) rho / rho_0 (incompressible grains), "
              "by Kozeny-Carman, k = k_0 [n^3 / (1 - n)^2] / [n_0^3 / (1 - n_0)^2]: a dilating "
              "shear band drains faster, a compacting layer slower");
-  s.add_real(section, "g_a", 1, 1e-6, 1e6, "1/m",
-             "retention: van Genuchten's (PLAXIS) g_a, the inverse of the air-entry head, or "
-             "Gardner's alpha");
-  s.add_real(section, "g_n", 2, 1, 20, "-",
-             "retention: van Genuchten's pore-size distribution exponent g_n (> 1)");
-  s.add_real(section, "g_l", 0.5, -10, 10, "-",
-             "retention: van Genuchten-Mualem pore connectivity g_l");
-  s.add_real(section, "residual_saturation", 0, 0, 0.99, "-",
-             "retention: residual saturation S_res (S = S_res + (1 - S_res) S_e)");
-  s.add_real(section, "k_rel_min", 1e-4, 1e-12, 1, "-",
-             "retention: the least relative conductivity k_rel (a dry soil still conducts)");
   s.add_real(section, "rainfall", 0, 0, 1, "m/s",
              "pore_pressure = consolidating with a retention law in every material: the "
              "infiltration rate r of rain on the free surface (falling along gravity: a "

@@ -30,8 +30,8 @@ using core::seconds_since;
 
 const char* const visual_field_options =
     "velocity|pressure|density|mass|acceleration|density_rate|stress|plastic_strain|"
-    "volumetric_plastic_strain|separation_strain|pore_pressure|concentration|darcy_flux|head|id|"
-    "kind|material";
+    "volumetric_plastic_strain|separation_strain|pore_pressure|concentration|darcy_flux|head|"
+    "water_content|saturation|id|kind|material";
 
 std::string field_label(Field f) {
   return std::string(field_info(f).name) + " [" + field_info(f).unit + "]";
@@ -689,7 +689,7 @@ StageResult SphStage::run(const std::string& output_dir, const std::string& rest
     loop_.dt = compute_time_step();
     result.min_dt = std::min(result.min_dt, dt);
     result.max_dt = std::max(result.max_dt, dt);
-    if (!dt_warned_ && loop_.dt < dt_collapse_ratio_ * loop_.initial_dt) {
+    if (!dt_warned_ && loop_.time < end_time_ && loop_.dt < dt_collapse_ratio_ * loop_.initial_dt) {
       std::ostringstream m;
       m << "step " << loop_.step << ", t = " << loop_.time << " s: dt = " << loop_.dt
         << " s fell below " << dt_collapse_ratio_ << " of the first time step "

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/parameters.h"
+#include "sph/retention_keys.h"
 #include "sph/wall_image.h"
 
 namespace geohazard::sph {
@@ -20,6 +21,9 @@ constexpr const char* section = "sph.transport";
 /// an Euler stage with the limited upwind value, which lies between the two particles' values
 /// and weighs the difference by at most 2, is then a mean with positive weights.
 constexpr double substep_share = 0.5;
+/// crosses_: a wall water crosses (a head or sea box), and one that feeds its water to the
+/// particles near it (an inflow box); 0: water runs along it.
+constexpr unsigned char crossing_wall = 1, feeding_wall = 2;
 /// van Leer's mean of the two slope estimates a and b (0 at an extremum).
 inline double van_leer(double a, double b) { return a * b > 0 ? a * b / (a + b) : 0.0; }
 }  // namespace
@@ -84,6 +88,24 @@ void TransportModule::declare_parameters(core::ParameterSchema& s) {
              "brings C, outflow leaves with the resident c, no dispersion across); walls in no "
              "box are impermeable. C may be a time series 'C0 @ t0, C1 @ t1, ...' [s], linear "
              "between its points (two at one time make a step)");
+  declare_retention(
+      s, section,
+      "the medium's unsaturated pore water (flow = darcy): none (saturated everywhere); "
+      "van_genuchten or gardner (materials/retention.h, the FEM stage's laws): the saturation "
+      "S(psi) and relative conductivity k_rel(psi) at the pressure head psi = h - z, the flow "
+      "advancing the water content theta = n S(psi) (n + S_s psi where saturated) by Richards' "
+      "equation in the mixed form, implicit with Picard iterations, and the solute stored in "
+      "V (theta + rho_b K_d) with v = q / theta; the flow starts from its steady state for the "
+      "boxes at t = 0");
+  s.add_real(section, "head_tolerance", 1e-6, 1e-12, 1, "m",
+             "unsaturated flow: the Picard iterations end when no head changes by more");
+  s.add_integer(section, "picard_iterations", 50, 1, 100000,
+                "unsaturated flow: Picard iterations of a hydraulic sub-step (not converged: the "
+                "sub-step is halved) and of the steady state at t = 0 (not converged: an error)");
+  s.add_real(section, "water_content_step", 0.002, 1e-6, 1, "-",
+             "unsaturated flow: the most a hydraulic sub-step may change the water content "
+             "theta of a particle (a longer one is halved): the time resolution of a wetting "
+             "front");
 }
 
 TransportModule::TransportModule(const core::Parameters& prm, const Environment& env)
@@ -152,16 +174,10 @@ void TransportModule::read_boxes(const core::Parameters& prm) {
     bool negative = w.value < 0;
     for (const auto& p : w.series) negative = negative || p[1] < 0;
     if (negative)
-      throw core::InputError(prm.source_file(), "sph.transport.boundaries",
-                             "a concentration below 0 in box " + std::to_string(boxes_.size() + 1));
-    Box b{};
-    for (int d = 0; d < 2; ++d) {
-      b.lo[d] = w.lo[d];
-      b.hi[d] = w.hi[d];
-    }
-    b.kind = w.word == "fixed" ? BoxKind::fixed : BoxKind::open;
-    b.c = w.value;
-    boxes_.push_back(b);
+      throw core::InputError(
+          prm.source_file(), "sph.transport.boundaries",
+          "a concentration below 0 in box " + std::to_string(wall_boxes_.size() + 1));
+    box_fixed_.push_back(w.word == "fixed");
     wall_boxes_.push_back(w);
   }
   source_file_ = prm.source_file();
@@ -178,17 +194,25 @@ std::vector<Field> TransportModule::fields() const {
   std::vector<Field> f = {Field::concentration, Field::darcy_flux, Field::wall_image,
                           Field::wall_mirror, Field::acceleration};
   if (flow_ == Flow::darcy) f.push_back(Field::head);
+  if (unsaturated_) f.insert(f.end(), {Field::water_content, Field::saturation});
   return f;
 }
 
 std::vector<double> TransportModule::file_concentration(const ParticleSet& ps) const {
   const std::string& path = env_.particle_file;
   if (path.empty()) return {};
-  const core::Hdf5Reader in(path);
-  if (!in.has("concentration")) return {};
-  const std::vector<double> c = in.read_real("concentration");
+  // The dataset is read once (check_particles reads it before the run, initialize after).
+  if (!file_read_) {
+    const core::Hdf5Reader in(path);
+    file_read_ = true;
+    if (!in.has("concentration")) return {};
+    file_c_ = in.read_real("concentration");
+    file_particles_ = in.read_real("position").size() / 2;
+  }
+  if (file_c_.empty() && file_particles_ == 0) return {};
+  const std::vector<double>& c = file_c_;
   // The file's particles are the first of the fill, in file order: ids 0 to n - 1.
-  const std::size_t n = in.read_real("position").size() / 2;
+  const std::size_t n = file_particles_;
   if (c.size() != n) {
     std::ostringstream m;
     m << "holds " << c.size() << " values for the file's " << n << " particles";
@@ -233,6 +257,10 @@ void TransportModule::initialize(ParticleSet& ps) {
            : !from_file.empty() && !std::isnan(from_file[i]) ? from_file[i]
                                                              : c_initial_;
     for (int d = 0; d < 2; ++d) q[2 * i + d] = q_uniform_[d];
+  }
+  if (unsaturated_) {  // saturated until the flow's first solve
+    double* theta = ps.data(Field::water_content);
+    std::fill(theta, theta + ps.size(), n_);
   }
   initial_solute_ = solute(ps);
   initialized_ = true;
@@ -423,12 +451,14 @@ void TransportModule::weights(const ParticleSet& ps) {
   const std::int32_t* kind = ps.kind();
   const double* q_field = ps.data(Field::darcy_flux);
   // The walls water crosses: a head or sea box of the flow, every wall of a uniform flow. A
-  // box of sph.transport.boundaries acts on the advection only there (rates()).
-  crosses_.assign(n, 1);
+  // box of sph.transport.boundaries acts on the advection only there (rates()). An inflow box's
+  // walls feed the water they bring to the particles near them as a source.
+  crosses_.assign(n, crossing_wall);
   if (flow_ == Flow::darcy)
-    for (std::size_t i = 0; i < n; ++i)
-      crosses_[i] =
-          kind[i] == Kind::wall && head_box_[i] >= 0 && head_boxes_[head_box_[i]].word != "inflow";
+    for (std::size_t i = 0; i < n; ++i) {
+      const int hb = kind[i] == Kind::wall ? head_box_[i] : -1;
+      crosses_[i] = hb < 0 ? 0 : head_boxes_[hb].word != "inflow" ? crossing_wall : feeding_wall;
+    }
   // Each particle's Darcy flux: the medium's own; a wall's from its image, mirrored across a
   // wall water does not cross.
   std::vector<double> q(2 * n, 0.0);
@@ -444,7 +474,7 @@ void TransportModule::weights(const ParticleSet& ps) {
       qx += image_weight_[k] * q_field[2 * image_other_[k]];
       qy += image_weight_[k] * q_field[2 * image_other_[k] + 1];
     }
-    if (wall_box_[i] < 0 || !crosses_[i]) {
+    if (wall_box_[i] < 0 || crosses_[i] != crossing_wall) {
       const double* R = &mirror_[3 * i];
       q[2 * i] = R[0] * qx + R[2] * qy;
       q[2 * i + 1] = R[2] * qx + R[1] * qy;
@@ -453,7 +483,24 @@ void TransportModule::weights(const ParticleSet& ps) {
       q[2 * i + 1] = qy;
     }
   }
-  const double porosity = n_;
+  // Each particle's water content (a wall's from its image), and the medium's solute storage
+  // with it: V (theta + rho_b K_d), V n R_d where saturated.
+  std::vector<double> theta(n, n_);
+  if (unsaturated_) {
+    const double* t = ps.data(Field::water_content);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kind[i] == Kind::fluid) {
+        theta[i] = t[i];
+        storage_[i] = volume_[i] * (t[i] + rho_b_ * K_d_);
+      } else if (kind[i] == Kind::wall && image_first_[i + 1] > image_first_[i]) {
+        double ti = 0;
+        for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k)
+          ti += image_weight_[k] * t[image_other_[k]];
+        theta[i] = ti;
+      }
+    }
+  }
+  const bool start = storage_start_.size() == n;
   const bool darcy = flow_ == Flow::darcy;
   const bool isotropic = !isotropic_.empty(), mechanical = alpha_L_ > 0 || alpha_T_ > 0;
   long clamped = 0;
@@ -470,6 +517,7 @@ void TransportModule::weights(const ParticleSet& ps) {
       // uniform flux through the pair.
       if (!darcy) advect_[e] = carry_[e] * (qx * dx + qy * dy);
       // Dispersion at the pair's mean pore velocity (which only a dispersivity needs).
+      const double porosity = 0.5 * (theta[i] + theta[j]);
       const double v = mechanical ? std::hypot(qx, qy) / porosity : 0.0;
       const double DL = alpha_L_ * v + D_star_, DT = alpha_T_ * v + D_star_;
       double d = 0;
@@ -484,14 +532,16 @@ void TransportModule::weights(const ParticleSet& ps) {
       disperse_[e] = d;
       s += std::abs(d) + std::abs(advect_[e]);
     }
-    smax = std::max(smax, s / storage_[i] + lambda_);
+    const double store = start ? std::min(storage_[i], storage_start_[i]) : storage_[i];
+    smax = std::max(smax, s / store + lambda_);
   }
   clamped_pairs_ = clamped;
   limit_ = smax > 0 ? 1.0 / smax : 1e300;
 }
 
 void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
-                            std::vector<double>& rate, Balance* flux) {
+                            const std::vector<double>& store, std::vector<double>& rate,
+                            Balance* flux) {
   const std::size_t n = ps.n_active();
   const std::int32_t* kind = ps.kind();
   // The values each particle lends its pairs: c_D to the dispersion and the gradient, c_A to
@@ -515,16 +565,18 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
   // of wall, also at a box's ends).
   auto lent_dispersion = [&](std::uint32_t e, std::uint32_t j) {
     const int b = pair_box_[e];
-    return b >= 0 && boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - cD_[j] : cD_[j];
+    return b >= 0 && box_fixed_[b] ? 2 * wall_boxes_[b].value - cD_[j] : cD_[j];
   };
   // Through a box that water crosses, the inflow brings C. Along a wall water does not cross,
   // a fixed box lends the advection its ghost value 2 C - c (as to the dispersion: c = C on the
-  // wall surface), an open box (no condition on c there) the image's c.
+  // wall surface), an open box (no condition on c there) the image's c. An inflow box's wall
+  // lends the image's c: the water of its pairs moves within the medium, where the inflow
+  // feeds it (its solute comes with the source, source_c_), and cancels with the twin pairs'.
   auto lent_advection = [&](std::uint32_t e, std::uint32_t j) {
     const int b = pair_box_[e];
-    if (b < 0) return cA_[j];
-    if (crosses_[j]) return boxes_[b].c;
-    return boxes_[b].kind == BoxKind::fixed ? 2 * boxes_[b].c - cA_[j] : cA_[j];
+    if (b < 0 || crosses_[j] == feeding_wall) return cA_[j];
+    if (crosses_[j] == crossing_wall) return wall_boxes_[b].value;
+    return box_fixed_[b] ? 2 * wall_boxes_[b].value - cA_[j] : cA_[j];
   };
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
@@ -539,12 +591,12 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
     gradient_[2 * i] = L[0] * gx + L[2] * gy;
     gradient_[2 * i + 1] = L[2] * gx + L[1] * gy;
   }
-  // An impermeable wall lends the mirrored gradient at its image, a fixed box's wall that water
-  // does not cross the gradient of its ghost 2 C - c (the mirrored one, reversed); a box's wall
-  // that water crosses none (its C comes in unreconstructed).
+  // An impermeable wall (and an inflow box's) lends the mirrored gradient at its image, a fixed
+  // box's wall that water does not cross the gradient of its ghost 2 C - c (the mirrored one,
+  // reversed); a box's wall that water crosses none (its C comes in unreconstructed).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::wall || (wall_box_[i] >= 0 && crosses_[i])) continue;
+    if (kind[i] != Kind::wall || (wall_box_[i] >= 0 && crosses_[i] == crossing_wall)) continue;
     double gx = 0, gy = 0;
     for (std::uint32_t k = image_first_[i]; k < image_first_[i + 1]; ++k) {
       gx += image_weight_[k] * gradient_[2 * image_other_[k]];
@@ -552,7 +604,7 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
     }
     const double* R = &mirror_[3 * i];
     const double sign =
-        wall_box_[i] >= 0 && boxes_[wall_box_[i]].kind == BoxKind::fixed ? -1.0 : 1.0;
+        wall_box_[i] >= 0 && box_fixed_[wall_box_[i]] && crosses_[i] != feeding_wall ? -1.0 : 1.0;
     gradient_[2 * i] = sign * (R[0] * gx + R[2] * gy);
     gradient_[2 * i + 1] = sign * (R[2] * gx + R[1] * gy);
   }
@@ -570,7 +622,7 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
       // wall is impermeable (an inflow box brings its water and solute as a source), the
       // water of a pair runs along the wall and cancels with its mirror twin's: it carries
       // the wall's ghost value (lent_advection) with the upwind reconstruction.
-      const bool crossing = box_wall && crosses_[j];
+      const bool crossing = box_wall && crosses_[j] == crossing_wall;
       const double cAj = kind[j] == Kind::wall ? lent_advection(e, j) : cA_[j];
       const double cDj = kind[j] == Kind::wall ? lent_dispersion(e, j) : cD_[j];
       const double dx = rel_[2 * e], dy = rel_[2 * e + 1];
@@ -600,12 +652,12 @@ void TransportModule::rates(const ParticleSet& ps, const std::vector<double>& c,
       sum += source_c_[i];
       in += source_c_[i];
     }
-    const double decay = lambda_ * storage_[i] * c[i];
+    const double decay = lambda_ * store[i] * c[i];
     decayed += decay;
-    rate[i] = (sum - decay) / storage_[i];
+    rate[i] = sum - decay;
   }
   for (const auto& src : point_sources_) {
-    rate[src.particle] += src.rate / storage_[src.particle];
+    rate[src.particle] += src.rate;
     in += src.rate;
   }
   if (flux) {
@@ -620,6 +672,7 @@ void TransportModule::configuration_rates(ParticleSet& ps, const NeighbourList& 
   if (!initialized_) {  // a restart: the balance counts from here
     initial_solute_ = solute(ps);
     initialized_ = true;
+    restarted_ = true;
   }
   if (nl.builds() != built_ || ps.n_active() != n_active_) {
     with_kernel(env_, [&](const auto& kernel) {
@@ -629,7 +682,23 @@ void TransportModule::configuration_rates(ParticleSet& ps, const NeighbourList& 
     n_active_ = ps.n_active();
     const auto nearest = source_particles(ps);
     for (std::size_t k = 0; k < nearest.size(); ++k) point_sources_[k].particle = nearest[k];
-    if (flow_ == Flow::darcy) solve_flow(ps, 0);
+    if (flow_ == Flow::darcy) {
+      if ((unsaturated_ || Ss_ > 0) && (flow_started_ || restarted_)) {
+        // A transient flow goes on from its state (the heads of the checkpoint, or of before
+        // another body's motion re-sorted the particles): its fluxes at those heads.
+        const double* hf = ps.data(Field::head);
+        head_.assign(hf, hf + ps.n_active());
+        flow_walls(ps, time_);
+        if (unsaturated_)
+          relative_conductivities(ps, nullptr, nullptr);
+        else
+          kr_.clear();
+        flow_fluxes(ps);
+        flow_started_ = true;
+      } else {
+        solve_flow(ps, 0);
+      }
+    }
     weights(ps);
   }
 }
@@ -638,6 +707,12 @@ void TransportModule::update_configuration(ParticleSet& ps, double dt) {
   const std::size_t n = ps.n_active();
   double* c = ps.data(Field::concentration);
   const std::int32_t* kind = ps.kind();
+  // An unsaturated medium's water content changes over the step: the solute's storage S goes
+  // linearly from its value at the start to that at the end, and the stages advance the
+  // solute S c (so that a uniform c stays uniform as the water comes and goes, and a drying
+  // particle keeps its solute).
+  const bool wetting = flow_ == Flow::darcy && flow_varies_ && unsaturated_;
+  if (wetting) storage_start_ = storage_;
   // The flow of the step's start (its density and viscosity follow c; with storage, the head
   // is implicit over the step), and with it the transport's pair weights.
   if (flow_ == Flow::darcy && flow_varies_) {
@@ -647,16 +722,29 @@ void TransportModule::update_configuration(ParticleSet& ps, double dt) {
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / (substep_share * limit_) - 1e-9)));
   const double h = dt / steps;
   c0_.assign(c, c + n);
+  std::vector<double>& Sa = wetting ? store_a_ : storage_;
+  std::vector<double>& Sb = wetting ? store_b_ : storage_;
   for (int k = 0; k < steps; ++k) {
-    // Shu & Osher's two stages: c1 = c + h L(c); c <- (c + c1 + h L(c1)) / 2.
+    if (wetting) {
+      store_a_.resize(n);
+      store_b_.resize(n);
+      const double a = static_cast<double>(k) / steps, b = static_cast<double>(k + 1) / steps;
+      for (std::size_t i = 0; i < n; ++i) {
+        store_a_[i] = storage_start_[i] + a * (storage_[i] - storage_start_[i]);
+        store_b_[i] = storage_start_[i] + b * (storage_[i] - storage_start_[i]);
+      }
+    }
+    // Shu & Osher's two stages on the solute m = S c: m1 = m + h F(c); m <- (m + m1 + h F(c1))
+    // / 2, with c1 = m1 / S at the stage's end.
     Balance f0, f1;
-    rates(ps, c0_, rate_, &f0);
+    rates(ps, c0_, Sa, rate_, &f0);
     c1_ = c0_;
     for (std::size_t i = 0; i < n; ++i)
-      if (kind[i] == Kind::fluid) c1_[i] = c0_[i] + h * rate_[i];
-    rates(ps, c1_, rate_, &f1);
+      if (kind[i] == Kind::fluid) c1_[i] = (Sa[i] * c0_[i] + h * rate_[i]) / Sb[i];
+    rates(ps, c1_, Sb, rate_, &f1);
     for (std::size_t i = 0; i < n; ++i)
-      if (kind[i] == Kind::fluid) c0_[i] = 0.5 * (c0_[i] + c1_[i] + h * rate_[i]);
+      if (kind[i] == Kind::fluid)
+        c0_[i] = 0.5 * (Sa[i] * c0_[i] + Sb[i] * c1_[i] + h * rate_[i]) / Sb[i];
     balance_.in += 0.5 * h * (f0.in + f1.in);
     balance_.out += 0.5 * h * (f0.out + f1.out);
     balance_.decayed += 0.5 * h * (f0.decayed + f1.decayed);
@@ -676,14 +764,18 @@ void TransportModule::interact(ParticleSet& ps, const NeighbourList& nl) {
   std::fill(a, a + 2 * ps.n_active(), 0.0);
 }
 
-double TransportModule::stable_time_step(const ParticleSet&) const { return limit_; }
+double TransportModule::stable_time_step(const ParticleSet&) const {
+  if (!(unsaturated_ && flow_varies_)) return limit_;
+  // A transient unsaturated flow sets the pace: a few of its hydraulic sub-steps (before its
+  // first, the time the water takes to cross one spacing at K_0), so that the outputs see a
+  // wetting front as it moves, not only where it ends.
+  const double pace = flow_substep_ > 0 ? 4 * flow_substep_ : env_.dp * n_ / K0_;
+  return std::min(limit_, pace);
+}
 
 void TransportModule::set_time(double t) {
   time_ = t;
-  for (std::size_t k = 0; k < wall_boxes_.size(); ++k) {
-    wall_boxes_[k].set_time(t);
-    boxes_[k].c = wall_boxes_[k].value;
-  }
+  for (auto& b : wall_boxes_) b.set_time(t);
   // The heads: solve_flow sets them for its step (its start, or its end when transient).
 }
 
@@ -691,107 +783,12 @@ double TransportModule::solute(const ParticleSet& ps) const {
   const double* c = ps.data(Field::concentration);
   const double* m = ps.data(Field::mass);
   const double* rho = ps.data(Field::density);
+  const double* theta = unsaturated_ ? ps.data(Field::water_content) : nullptr;
   double sum = 0;
   for (std::size_t i = 0; i < ps.n_active(); ++i)
-    if (ps.kind()[i] == Kind::fluid) sum += m[i] / rho[i] * n_ * retardation_ * c[i];
+    if (ps.kind()[i] == Kind::fluid)
+      sum += m[i] / rho[i] * (theta ? theta[i] + rho_b_ * K_d_ : n_ * retardation_) * c[i];
   return sum;
-}
-
-std::size_t TransportModule::bytes() const {
-  return sizeof(double) *
-             (disperse_.size() + advect_.size() + grad_.size() + rel_.size() +
-              inverse_moment_.size() + storage_.size() + image_weight_.size() + mirror_.size() +
-              c0_.size() + c1_.size() + rate_.size() + gradient_.size() + cD_.size() + cA_.size()) +
-         sizeof(std::uint32_t) *
-             (first_.size() + other_.size() + image_first_.size() + image_other_.size()) +
-         sizeof(double) * (conduct_.size() + carry_.size() + isotropic_.size() + volume_.size() +
-                           head_.size() + source_.size() + source_c_.size()) +
-         sizeof(std::int32_t) * (wall_box_.size() + head_box_.size() + pair_box_.size()) +
-         crosses_.size();
-}
-
-nlohmann::json TransportModule::report() const {
-  // A box's value, or its time series as [t, value] points.
-  auto value = [](const WallBox& w) {
-    return w.series.empty() ? nlohmann::json(w.value) : nlohmann::json(w.series);
-  };
-  nlohmann::json boxes = nlohmann::json::array();
-  for (std::size_t k = 0; k < boxes_.size(); ++k) {
-    const Box& b = boxes_[k];
-    boxes.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}},
-                     {"kind", b.kind == BoxKind::fixed ? "fixed" : "open"},
-                     {"concentration", value(wall_boxes_[k])}});
-  }
-  nlohmann::json r = {
-      {"model",
-       "advection-dispersion with linear sorption and first-order decay in a fixed "
-       "porous medium"},
-      {"porosity n", n_},
-      {"longitudinal dispersivity alpha_L [m]", alpha_L_},
-      {"transverse dispersivity alpha_T [m]", alpha_T_},
-      {"molecular diffusion D* [m2/s]", D_star_},
-      {"retardation R_d", retardation_},
-      {"decay rate lambda [1/s]", lambda_},
-      {"flow", flow_ == Flow::darcy ? "darcy" : "uniform"},
-      {"boundaries", boxes},
-      {"dispersion weight",
-       "positive affine-mapped weight with a lattice-fitted quadratic "
-       "factor (sph/dispersion_weight.h)"},
-      {"dispersion weight: smallest eigenvalue of Q", weight_.smallest_eigenvalue()},
-      {"pairs with D_L / D_T above 100 (clamped)", clamped_pairs_},
-      {"sub-steps per step (last, most)", {last_substeps_, most_substeps_}},
-      {"solute balance",
-       {{"in", balance_.in},
-        {"out", balance_.out},
-        {"decayed", balance_.decayed},
-        {"exchanged with impermeable walls", balance_.walls}}}};
-  if (flow_ == Flow::uniform) {
-    r["darcy flux q [m/s]"] = {q_uniform_[0], q_uniform_[1]};
-  } else {
-    nlohmann::json heads = nlohmann::json::array();
-    for (const auto& b : head_boxes_)
-      heads.push_back({{"box", {b.lo[0], b.lo[1], b.hi[0], b.hi[1]}}, {b.word, value(b)}});
-    r["hydraulic conductivity K_0 [m/s]"] = K0_;
-    r["specific storage S_s [1/m]"] = Ss_;
-    r["density rho_0, rho_s [kg/m3]"] = {rho_f_, rho_s_};
-    r["viscosity mu_0, mu_s [Pa s]"] = {mu0_, mu_s_};
-    r["heads"] = heads;
-    r["flow solves, factorizations"] = {flow_solves_, factorizations_};
-  }
-  return r;
-}
-
-std::vector<std::string> TransportModule::summary_columns() const {
-  std::ostringstream cp;
-  cp << plume_c_;
-  const std::string at = " (c >= " + cp.str() + ")";
-  return {"solute in the medium / c_0 [m3/m]", "plume area" + at + " [m2]",
-          "plume x min" + at + " [m]",         "plume x max" + at + " [m]",
-          "plume y min" + at + " [m]",         "plume y max" + at + " [m]"};
-}
-
-void TransportModule::summary_values(const ParticleSet& ps, std::vector<double>& row) const {
-  const std::size_t n = ps.n_active();
-  const std::int32_t* kind = ps.kind();
-  const double* x = ps.data(Field::position);
-  const double* c = ps.data(Field::concentration);
-  const double* m = ps.data(Field::mass);
-  const double* rho = ps.data(Field::density);
-  // Serial sums in particle order: the figures do not depend on the thread count.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  double solute = 0, area = 0, lo[2] = {nan, nan}, hi[2] = {nan, nan};
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] != Kind::fluid) continue;
-    const double V = m[i] / rho[i];
-    solute += V * n_ * retardation_ * c[i];
-    if (!(c[i] >= plume_c_)) continue;
-    area += V;
-    for (int d = 0; d < 2; ++d) {
-      lo[d] = std::isnan(lo[d]) ? x[2 * i + d] : std::min(lo[d], x[2 * i + d]);
-      hi[d] = std::isnan(hi[d]) ? x[2 * i + d] : std::max(hi[d], x[2 * i + d]);
-    }
-  }
-  row.insert(row.end(), {solute, area, lo[0], hi[0], lo[1], hi[1]});
 }
 
 }  // namespace geohazard::sph

@@ -1,7 +1,10 @@
 #pragma once
-/// Solute transport through a fixed (non-deformable) saturated porous medium: its particles
-/// stand still on the lattice and carry the concentration c (relative to the scene's reference
-/// c_0) and the Darcy flux q of the pore water (docs/design.md, "Solute transport").
+/// Solute transport through a fixed (non-deformable) porous medium: its particles stand still
+/// on the lattice and carry the concentration c (relative to the scene's reference c_0) and the
+/// Darcy flux q of the pore water (docs/design.md, "Solute transport"). The equations below are
+/// the saturated medium's; an unsaturated one (sph.transport.retention) stores the solute in
+/// theta + rho_b K_d in place of n R_d, with v = q / theta and a flow that follows Richards'
+/// equation (sph/transport_unsaturated.cc).
 ///
 /// Advection-dispersion with linear sorption and first-order decay (of the dissolved and the
 /// sorbed solute alike), in the mass balance of the solute per unit volume of the medium:
@@ -36,11 +39,14 @@
 #include <string>
 #include <vector>
 
+#include "materials/retention.h"
 #include "sph/dispersion_weight.h"
 #include "sph/module.h"
 #include "sph/wall_boxes.h"
 
 namespace geohazard::sph {
+
+struct FlowLaw;
 
 /// The sparse LU of the flow's head equations (sph/transport_flow.cc).
 using FlowSolver = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
@@ -87,14 +93,25 @@ class TransportModule : public Module {
   /// Sub-steps per step of the last step, and the most of any step.
   int last_substeps() const { return last_substeps_; }
   int most_substeps() const { return most_substeps_; }
+  /// sph.transport.retention is not none: the pores hold water and air above the phreatic
+  /// surface, the flow is Richards' equation and the solute's storage follows theta.
+  bool unsaturated() const { return unsaturated_; }
+  /// The medium's pore water, sum_i V_i theta_i [m3 (2D: m2)], theta = n where saturated.
+  double water(const ParticleSet& particles) const;
+  /// The unsaturated flow's water since t = 0 (or the restart): in and out through the walls of
+  /// heads and sea levels and in by the inflow boxes, and the net exchange with impermeable walls
+  /// (0 but for round-off and walls that are not the medium's mirrors) [same unit as water()].
+  struct WaterBalance {
+    double in = 0, out = 0, walls = 0;
+  };
+  const WaterBalance& water_balance() const { return water_balance_; }
+  /// Picard iterations of the last hydraulic sub-step and the most of any; the most hydraulic
+  /// sub-steps of any step (unsaturated flow).
+  int last_picard_iterations() const { return last_picard_; }
+  int most_picard_iterations() const { return most_picard_; }
+  int most_flow_substeps() const { return most_flow_substeps_; }
 
  private:
-  enum class BoxKind { fixed, open };
-  struct Box {
-    double lo[2], hi[2];
-    BoxKind kind;
-    double c;
-  };
   void read_boxes(const core::Parameters& prm);
   void read_flow(const core::Parameters& prm);
   /// The concentration of each particle from the dataset 'concentration' of the particle file
@@ -110,6 +127,33 @@ class TransportModule : public Module {
   /// The heads over a step of dt [s] (0: steady), the pair fluxes (advect_) and the particles'
   /// Darcy flux (Field::darcy_flux).
   void solve_flow(ParticleSet& ps, double dt);
+  /// The flow's law of the scene (sph/transport_flow_law.h).
+  FlowLaw flow_law() const;
+  /// The walls' boxes among the heads at time t, their concentrations and the inflow boxes'
+  /// water and solute (source_, source_c_).
+  void flow_walls(const ParticleSet& ps, double t);
+  /// head_ from the head equations with the storage terms store_diag_ h_i = store_rhs_ + ... and
+  /// the relative conductivities kr_ (empty: 1); reuse keeps the factors when the matrix is
+  /// unchanged.
+  void solve_heads(const ParticleSet& ps, bool reuse);
+  /// advect_ and Field::darcy_flux at head_ (with kr_).
+  void flow_fluxes(ParticleSet& ps);
+  /// The water content theta(psi) [-] at the pressure head psi [m], with its capacity
+  /// d theta / d psi [1/m] and k_rel.
+  double water_content(double psi, double& capacity, double& k_rel) const;
+  /// kr_ at head_ (and theta and its capacity, when the pointers are given).
+  void relative_conductivities(const ParticleSet& ps, std::vector<double>* theta,
+                               std::vector<double>* capacity);
+  /// The steady unsaturated flow: Picard iterations on k_rel with an adaptive relaxation.
+  void steady_unsaturated(ParticleSet& ps);
+  /// Richards' equation in the mixed form over dt, in hydraulic sub-steps as Picard converges.
+  void unsaturated_step(ParticleSet& ps, double dt);
+  /// One backward-Euler sub-step of tau from theta_old, head_ starting at the old heads; false
+  /// when Picard does not converge in picard_iterations.
+  bool picard_step(const ParticleSet& ps, double tau, const std::vector<double>& theta_old);
+  /// Field::water_content (theta, or theta(psi) at head_ without it) and Field::saturation at
+  /// head_.
+  void write_water_state(ParticleSet& ps, const std::vector<double>* theta);
   /// The pair weights of the advection (flow = uniform) and of the dispersion from the
   /// particles' Darcy flux, and the positivity limit.
   void weights(const ParticleSet& ps);
@@ -120,8 +164,10 @@ class TransportModule : public Module {
   int crossing_box(const double* x, const double* image, std::size_t i, std::uint32_t j) const;
   /// The transport rate of every moving particle at concentrations c (and the walls' values),
   /// and the boundary fluxes of that rate when flux is given.
-  void rates(const ParticleSet& ps, const std::vector<double>& c, std::vector<double>& rate,
-             Balance* flux);
+  /// The rate is the solute's, d(V (theta + rho_b K_d) c)/dt [m3/s x c], with the decay of the
+  /// storage store.
+  void rates(const ParticleSet& ps, const std::vector<double>& c, const std::vector<double>& store,
+             std::vector<double>& rate, Balance* flux);
 
   Environment env_;
   double n_, alpha_L_, alpha_T_, D_star_, rho_b_, K_d_, lambda_, rho_f_, c_initial_;
@@ -133,7 +179,20 @@ class TransportModule : public Module {
   double K0_ = 0, Ss_ = 0, rho_s_ = 0, mu0_ = 0, mu_s_ = 0;
   std::vector<WallBox> head_boxes_;     ///< sph.transport.heads: head H, sea Z, inflow Q
   std::vector<std::int32_t> head_box_;  ///< each wall's box among the heads, -1: none
-  std::vector<double> head_;            ///< freshwater head of the last solve [m]
+  std::vector<double> head_;            ///< freshwater head of the solve [m] (work array)
+  std::vector<double> wall_c_, image_c_;        ///< a wall's concentration and its image's
+  std::vector<double> store_diag_, store_rhs_;  ///< the storage terms of the head equations
+  bool unsaturated_ = false;
+  materials::Retention retention_;
+  double head_tolerance_ = 1e-6;  ///< Picard ends when no head changes by more [m]
+  int picard_iterations_ = 50;
+  double theta_step_ = 0.002;          ///< the most a hydraulic sub-step may change a theta [-]
+  std::vector<double> kr_;             ///< k_rel of each particle in the last assembly (empty: 1)
+  std::vector<double> storage_start_;  ///< V (theta + rho_b K_d) at the step's start [m3]
+  bool flow_started_ = false;          ///< heads solved, or restored from a checkpoint
+  WaterBalance water_balance_;
+  int last_picard_ = 0, most_picard_ = 0, most_flow_substeps_ = 0;
+  double flow_substep_ = 0;             ///< the last hydraulic sub-step that converged [s]
   std::vector<double> source_;          ///< water an inflow box brings to each particle [m3/s]
   std::vector<double> source_c_;        ///< with its solute [m3/s x c]
   long flow_solves_ = 0, factorizations_ = 0;
@@ -144,8 +203,7 @@ class TransportModule : public Module {
   /// The factors of the head equations (Eigen::SparseLU, kept while the matrix is the same).
   std::unique_ptr<FlowSolver> solver_;
   int factored_n_ = -1;
-  double factored_dt_ = -1;
-  std::vector<Box> boxes_;
+  std::vector<double> factored_store_;  ///< store_diag_ of the factored matrix
   DispersionWeight weight_;
   double laplacian_norm_ = 1, gradient_norm_ = 1;
 
@@ -154,8 +212,15 @@ class TransportModule : public Module {
     long particle;      ///< the medium's particle that takes it
   };
   std::vector<PointSource> point_sources_;
+  /// sph.transport.boundaries: fixed C or open C (the value at the time of set_time).
   std::vector<WallBox> wall_boxes_;
+  std::vector<unsigned char> box_fixed_;  ///< each box: fixed (1) or open (0)
   std::string source_file_;
+  // The particle file's dataset 'concentration' (file order) and the file's particle count,
+  // read once by file_concentration.
+  mutable std::vector<double> file_c_;
+  mutable std::size_t file_particles_ = 0;
+  mutable bool file_read_ = false;
 
   // Set when the lists change (the particles stand still: once, unless another body's motion
   // re-sorts them).
@@ -178,7 +243,8 @@ class TransportModule : public Module {
   /// Per entry with a wall: the box its segment's crossing of the wall surface lies in, -1:
   /// impermeable there (-1 for the entries of two particles of the medium).
   std::vector<std::int32_t> pair_box_;
-  std::vector<unsigned char> crosses_;  ///< per particle: a wall water crosses (rates())
+  /// Per particle: a wall water crosses (1), an inflow box's wall (2), or neither (rates()).
+  std::vector<unsigned char> crosses_;
   std::vector<std::uint32_t> image_first_, image_other_;  ///< a wall's image neighbours
   std::vector<double> image_weight_;
   std::vector<double> mirror_;  ///< each wall particle's mirror, 3 values (xx, yy, xy)
@@ -187,10 +253,11 @@ class TransportModule : public Module {
   bool stale_ = true;
 
   // Work arrays of a step.
-  std::vector<double> c0_, c1_, rate_, gradient_, cD_, cA_;
+  std::vector<double> c0_, c1_, rate_, gradient_, cD_, cA_, store_a_, store_b_;
   Balance balance_;
   double initial_solute_ = 0;  ///< at t = 0, or at the restart a run continues from
   bool initialized_ = false;
+  bool restarted_ = false;  ///< the run continues from a checkpoint
   int last_substeps_ = 0, most_substeps_ = 0;
 };
 

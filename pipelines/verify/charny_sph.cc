@@ -99,9 +99,9 @@ CharnyFem charny_fem(const VerifyOptions& options, double anisotropy) {
   // Points of the same x (a vertical and a horizontal edge) averaged.
   std::map<double, std::pair<double, int>> by_x;
   for (const auto& p : read_phreatic_line(run.output_dir)) {
-    auto& s = by_x[p[0]];
-    s.first += p[1];
-    s.second += 1;
+    auto& sum = by_x[p[0]];
+    sum.first += p[1];
+    sum.second += 1;
   }
   for (const auto& [x, p] : by_x) fem.line.push_back({x, p.first / p.second});
   return fem;

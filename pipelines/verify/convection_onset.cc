@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/log.h"
 #include "pipelines/scene.h"
@@ -47,6 +48,11 @@ ConvectionOnsetLevel run_convection_onset_level(const VerifyOptions& options, in
   const auto& p = probe.parameters();
   const auto tank = p.tuples("geometry.tank")[0];
   const double x0 = tank[0], z0 = tank[1], H = tank[3] - tank[1], W = tank[2] - tank[0];
+  if (std::abs(W - H) > 1e-9 * H)
+    throw core::InputError(scene_file, "geometry.tank",
+                           "the onset case's first mode cos(pi x / H) sin(pi z / H) and its rate "
+                           "are those of a square box; the tank is " +
+                               std::to_string(W) + " m x " + std::to_string(H) + " m");
   const double dp = H / 20 / std::pow(2.0, level);
   const double n = p.real("sph.transport.porosity");
   const double D = p.real("sph.transport.molecular_diffusion");

@@ -40,6 +40,7 @@ int verify_charny_sph(const VerifyOptions& options);
 int verify_ogata_banks(const VerifyOptions& options);
 int verify_henry(const VerifyOptions& options);
 int verify_convection_onset(const VerifyOptions& options);
+int verify_unsaturated_column(const VerifyOptions& options);
 int verify_head_rise(const VerifyOptions& options);
 int verify_point_source(const VerifyOptions& options);
 
@@ -166,6 +167,11 @@ const std::vector<VerificationCase>& verification_cases() {
        "solute transport: the onset of density-driven convection (Horton-Rogers-Lapwood), the "
        "growth and decay rates of the first mode against linear stability",
        verify_convection_onset},
+      {"unsaturated-column",
+       "solute transport in an unsaturated medium: rain on a column over a water table, the "
+       "steady and the transient pressure head against Gardner's closed forms (Srivastava & Yeh "
+       "1991) and the solute front against a flux inlet's (van Genuchten & Alves 1982)",
+       verify_unsaturated_column},
       {"point-source",
        "solute transport: the steady plume of a continuous point source in a uniform flow "
        "with longitudinal and transverse dispersion against Wilson & Miller (1978)",

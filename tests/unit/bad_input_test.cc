@@ -232,6 +232,14 @@ const std::vector<BadCase> cases = {
           {"sph.transport.darcy_flux", "computes the flux from the heads"})
         .with_args({"--set", "sph.transport.flow=darcy", "--set",
                     "sph.transport.heads=-1, -1, 0.00001, 1: head 1"}),
+    scene("transport_unsaturated_without_darcy", "transport_strip.prm",
+          {"sph.transport.retention", "needs flow = darcy"})
+        .with_args({"--set", "sph.transport.retention=gardner"}),
+    scene("transport_van_genuchten_n_one", "transport_strip.prm",
+          {"sph.transport.g_n", "must exceed 1"})
+        .with_args({"--set", "sph.transport.flow=darcy", "--set", "sph.transport.darcy_flux=0, 0",
+                    "--set", "sph.transport.heads=-1, -1, 0.00001, 1: head 1", "--set",
+                    "sph.transport.retention=van_genuchten", "--set", "sph.transport.g_n=1"}),
     // Checks of the SPH stage, its geometry and its probes.
     scene("cfl_zero", "cfl_zero.prm", {"sph.cfl", "larger than 0"}),
     scene("end_time_zero", "end_time_zero.prm", {"sph.end_time", "larger than 0"}),

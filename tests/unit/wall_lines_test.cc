@@ -132,7 +132,9 @@ TEST(WallLines, TwoPolygonsSharingASlantedEdgeFillEveryLatticePointOnce) {
   const double* x = split.ps.data(Field::position);
   const double* p = split.ps.data(Field::pressure);
   for (std::size_t i = 0; i < split.ps.size(); ++i)
-    if (split.ps.kind()[i] == Kind::fluid) EXPECT_NEAR(p[i], 1000 * 9.81 * (1 - x[2 * i + 1]), 1e-9);
+    if (split.ps.kind()[i] == Kind::fluid) {
+      EXPECT_NEAR(p[i], 1000 * 9.81 * (1 - x[2 * i + 1]), 1e-9);
+    }
 }
 
 TEST(WallLines, LayeredWallsKeepTheFluidHalfASpacingClear) {

@@ -246,7 +246,9 @@ TEST(SoilStability, CohesiveSoilInTensionWithAndWithoutArtificialStress) {
   // The line between them is set at 0.92 dp, 0.07 dp from one and 0.04 dp from the other.
   const double dp = 0.004;
   EXPECT_GT(on.median_spacing, 0.92 * dp);
-  if (!off.numerical_failure) EXPECT_LT(off.median_spacing, 0.92 * dp);
+  if (!off.numerical_failure) {
+    EXPECT_LT(off.median_spacing, 0.92 * dp);
+  }
   std::cerr << "tension without artificial stress: "
             << (off.numerical_failure ? "stopped by the stability watch" : "ran to the end")
             << ", peak KE / stored energy = " << off.peak_ke / stored << ", median spacing "

@@ -103,9 +103,9 @@ TEST(Elder, TwentyPercentHeavierBrineSinksInFingersStablyAndStaysWithinItsRange)
                                  "elder-dp10-still");
   const std::size_t y_min = column(run, "plume y min"), x_min = column(run, "plume x min"),
                     x_max = column(run, "plume x max"), solute = column(run, "solute");
-  auto at_year = [](const CaseRun& r, double years) {
+  auto at_year = [](const CaseRun& r, double year) {
     return *std::find_if(r.summary.begin(), r.summary.end(),
-                         [&](const auto& row) { return row[0] >= years * 3.1536e7 * 0.999; });
+                         [&](const auto& row) { return row[0] >= year * 3.1536e7 * 0.999; });
   };
   // Convection carries the brine far deeper than diffusion: measured, the 0.2 isochlor's
   // lowest particle 55 m above the base after 3 years (diffusion alone: 125 m), at the base's
