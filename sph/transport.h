@@ -33,6 +33,7 @@
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -151,6 +152,8 @@ class TransportModule : public Module {
   /// One backward-Euler sub-step of tau from theta_old, head_ starting at the old heads; false
   /// when Picard does not converge in picard_iterations.
   bool picard_step(const ParticleSet& ps, double tau, const std::vector<double>& theta_old);
+  /// A hydraulic sub-step whose Picard iterations took at most this many lets the next double.
+  int easy_iterations() const { return std::max(1, picard_iterations_ / 5); }
   /// Field::water_content (theta, or theta(psi) at head_ without it) and Field::saturation at
   /// head_.
   void write_water_state(ParticleSet& ps, const std::vector<double>* theta);

@@ -112,13 +112,16 @@ void TransportModule::steady_unsaturated(ParticleSet& ps) {
   // Rain on dry ground defeats them: Picard swings between a wet and a dry column. The steady
   // state is then the end of the transient flow from the saturated solution (the water table
   // of the heads with the ground above it drained to its suction), in backward-Euler steps
-  // that double from the time the water takes to cross one spacing at K_0.
+  // from the time the water takes to cross one spacing at K_0, each as long as its Picard
+  // iterations allow (an easy one doubles the next, a failed one is halved). It is steady when
+  // a step of at least that time changes no head by the tolerance.
   int march = 0;
   if (!(change < head_tolerance_)) {
     head_ = saturated;
     std::vector<double> theta;
     relative_conductivities(ps, &theta, nullptr);
-    double tau = env_.dp * n_ / K0_;
+    const double tau0 = env_.dp * n_ / K0_;
+    double tau = tau0;
     change = 1e300;
     for (; march < 40 * picard_iterations_; ++march) {
       old = head_;
@@ -130,9 +133,8 @@ void TransportModule::steady_unsaturated(ParticleSet& ps) {
       it += last_picard_;
       change = largest_change(old);
       relative_conductivities(ps, &theta, nullptr);
-      // Steady: a step long against the start's scale changes no head by the tolerance.
-      if (change < head_tolerance_ && tau > 1000 * env_.dp * n_ / K0_) break;
-      tau *= 2;
+      if (change < head_tolerance_ && tau >= tau0) break;
+      if (last_picard_ <= easy_iterations()) tau *= 2;
     }
     store_diag_.assign(n, 0.0);
     store_rhs_.assign(n, 0.0);
@@ -186,19 +188,20 @@ void TransportModule::unsaturated_step(ParticleSet& ps, double dt) {
   std::vector<double> q_sum(advect_.size(), 0.0), c_sum(n, 0.0);
   store_diag_.assign(n, 0.0);
   store_rhs_.assign(n, 0.0);
-  double done = 0, tau = flow_substep_ > 0 ? std::min(dt, 2 * flow_substep_) : dt;
+  // length: the sub-step the control asks for; the last of a step is clipped to its end.
+  double done = 0, length = flow_substep_ > 0 ? 2 * flow_substep_ : dt;
   int substeps = 0;
   WaterBalance wb;
   while (done < dt * (1 - 1e-12)) {
-    tau = std::min(tau, dt - done);
+    const double tau = std::min(length, dt - done);
     flow_walls(ps, time_ + done + tau);
     head_ = h_old;
     if (!picard_step(ps, tau, theta)) {
-      tau *= 0.5;
-      if (tau < 1e-6 * dt) {
+      length = 0.5 * tau;
+      if (length < 1e-6 * dt) {
         std::ostringstream m;
         m << "transport: the unsaturated flow's Picard iterations do not converge at t = "
-          << time_ + done << " s even in a sub-step of " << tau / 0.5
+          << time_ + done << " s even in a sub-step of " << tau
           << " s; raise sph.transport.picard_iterations or sph.transport.head_tolerance";
         throw core::NumericalError(m.str());
       }
@@ -216,7 +219,7 @@ void TransportModule::unsaturated_step(ParticleSet& ps, double dt) {
       largest = std::max(largest, std::abs(theta_new[i] - theta[i]));
     }
     if (largest > theta_step_ && tau > 1e-6 * dt) {
-      tau *= 0.5;
+      length = 0.5 * tau;
       continue;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -238,8 +241,8 @@ void TransportModule::unsaturated_step(ParticleSet& ps, double dt) {
     h_old = head_;
     done += tau;
     ++substeps;
-    flow_substep_ = tau;
-    if (largest < 0.5 * theta_step_) tau *= 2;
+    flow_substep_ = length;
+    if (largest < 0.5 * theta_step_ && last_picard_ <= easy_iterations()) length *= 2;
   }
   for (std::size_t e = 0; e < advect_.size(); ++e) advect_[e] = q_sum[e] / dt;
   for (std::size_t i = 0; i < n; ++i) source_c_[i] = c_sum[i] / dt;

@@ -69,6 +69,54 @@ TEST(UnsaturatedColumn, RainOnAColumnMeetsGardnersClosedFormsAndConservesWaterAn
   }
 }
 
+/// psi(z) of steady infiltration q = r / K_s over a water table at z = 0 in van Genuchten's soil,
+/// from dpsi/dz = q / k_rel(psi) - 1 by Runge-Kutta (k_rel of materials/retention.h's form).
+double van_genuchten_steady_head(double z, double q, double g_a, double g_n, double g_l) {
+  const double m = (g_n - 1) / g_n;
+  auto k_rel = [&](double psi) {
+    if (psi >= 0) return 1.0;
+    const double se = std::pow(1 + std::pow(g_a * -psi, g_n), -m);
+    const double k = std::pow(se, g_l) * std::pow(1 - std::pow(1 - std::pow(se, 1 / m), m), 2);
+    return std::max(k, 1e-4);
+  };
+  auto slope = [&](double psi) { return q / k_rel(psi) - 1; };
+  const int steps = 20000;
+  const double h = z / steps;
+  double psi = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double k1 = slope(psi), k2 = slope(psi + 0.5 * h * k1), k3 = slope(psi + 0.5 * h * k2),
+                 k4 = slope(psi + h * k3);
+    psi += h * (k1 + 2 * k2 + 2 * k3 + k4) / 6;
+  }
+  return psi;
+}
+
+TEST(UnsaturatedColumn, VanGenuchtensSteadyRainfallMeetsItsIntegratedProfile) {
+  // Rain of K / 5 over a 3 m column of van Genuchten's soil (g_a = 2 1/m, g_n = 2, g_l = 0.5):
+  // Picard's iterations on k_rel swing between a wet and a dry column, so the steady state is
+  // the end of the transient march from the saturated one.
+  pipelines::Scene scene(
+      std::string(GEOHAZARD_SOURCE_DIR) + "/pipelines/scenes/rain-solute-column.prm",
+      {"sph.dp=0.05", "sph.end_time=1", "sph.transport.retention=van_genuchten",
+       "sph.transport.g_a=2", "sph.transport.g_n=2", "output.visual_interval=0"});
+  sph::SphStage& stage = *scene.sph_stage();
+  stage.set_progress(false);
+  const std::string dir = testing::TempDir() + "/unsaturated-van-genuchten";
+  std::filesystem::remove_all(dir);
+  stage.run(dir);
+  const auto& ps = stage.particles();
+  double largest = 0, scale = 0;
+  for (std::size_t i = 0; i < ps.n_active(); ++i) {
+    if (ps.kind()[i] != sph::Kind::fluid) continue;
+    const double z = ps.data(sph::Field::position)[2 * i + 1];
+    const double exact = van_genuchten_steady_head(z, 0.2, 2, 2, 0.5);
+    largest = std::max(largest, std::abs(ps.data(sph::Field::head)[i] - z - exact));
+    scale = std::max(scale, std::abs(exact));
+  }
+  // Measured: 0.27 % of the largest suction (0.316 m).
+  EXPECT_LT(largest / scale, 0.006);
+}
+
 /// The final heads and water contents of the wetting column (dp = 5 cm), run to end, or
 /// restarted from the first checkpoint of a run that wrote them every few steps.
 struct Wetting {
